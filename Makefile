@@ -17,7 +17,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 run: $(STAMP)
-	$(PY) -m rotor_env run --out out
+	$(PY) -m agents run --out out
 
 test: $(STAMP)
 	$(PY) -m pytest -q
@@ -26,7 +26,7 @@ test-slow: $(STAMP)
 	$(PY) -m pytest -q -m slow
 
 validation: $(STAMP)   # regenerate docs/validation.md from an empty trim cache (about 3 minutes)
-	$(PY) -m rotor_env.validation --fresh
+	$(PY) -m validation --fresh
 
 results: $(STAMP)      # regenerate docs/results.md from the shipped policies (about 2 minutes)
 	$(PY) -m agents.results

@@ -1,7 +1,7 @@
 """One interface for everything that decides locks: observation in, action out.
 
 Fixed laws and learned policies go through the same evaluation code (agents/evaluate.py). A policy sees
-only what the environment shows any agent: the observation (documented in ``rotor_env.env.RotorSLESEnv``)
+only what the environment shows any agent: the observation (documented in ``rotor_env.envs.rotor_sles.RotorSLESEnv``)
 and a :class:`PolicyContext` built once from the env's public description (numbers of blades and
 observation widths, action mapping, C_max, control interval, episode length). It never reaches into the
 simulator (design README: "Agents never reach into the simulator").
@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-# Per-blade observation entries the fixed laws read (rotor_env.env docstring: index 0 sin ψ, 1 cos ψ).
+# Per-blade observation entries the fixed laws read (rotor_env.envs.rotor_sles docstring: index 0 sin ψ, 1 cos ψ).
 OBS_SIN_PSI = 0
 OBS_COS_PSI = 1
 # Rotor-part entry "time_left" (the last one): remaining fraction of the episode.
@@ -50,7 +50,7 @@ class PolicyContext:
                    control_interval_deg=float(cfg.control_interval_deg), episode_revs=int(cfg.episode_revs),
                    preset_name=cfg.preset.name)
 
-    # --- the env's action mapping, inverted (rotor_env.env docstring, "Action Space")
+    # --- the env's action mapping, inverted (rotor_env.envs.rotor_sles docstring, "Action Space")
     def stiffness_to_action(self, c_Nm_per_rad: np.ndarray) -> np.ndarray:
         """Commanded stiffness (N·m/rad) → the action that commands it (clipped to [0, C_max])."""
         x = np.clip(np.asarray(c_Nm_per_rad, dtype=np.float64) / self.c_max_Nm_per_rad, 0.0, 1.0)

@@ -26,7 +26,7 @@ from scipy import stats
 
 from .base import Policy, PolicyContext
 
-# Info keys the env reports per step that evaluation reads (rotor_env.env.RotorSLESEnv docstring).
+# Info keys the env reports per step that evaluation reads (rotor_env.envs.rotor_sles.RotorSLESEnv docstring).
 _STATIONS = ("0.91", "0.98")
 
 
@@ -142,7 +142,7 @@ def evaluate(policies: Mapping[str, Callable[[PolicyContext], Policy]], *, env_k
              speeds_kmh: Sequence[float], episodes: int, seed: int, warmup_revs: int,
              progress: Callable[[str], None] | None = None, render: bool = False) -> list[EpisodeRecord]:
     """Run every policy on the same seeded episodes at every speed; returns the episode records
-    (``render``: keep each episode's final disk map, rotor_env.render, in ``traces['disk_map']``)."""
+    (``render``: keep each episode's final disk map, rotor_env.envs.render, in ``traces['disk_map']``)."""
     if episodes < 1:
         raise ValueError(f"episodes = {episodes!r} must be >= 1")
     lo = min(speeds_kmh)

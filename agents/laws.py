@@ -1,6 +1,6 @@
 """Fixed lock laws: hinged, rigid, the paper's half-disk sector law and a parametrised sector law.
 
-The sector shape is ``rotor_env.locks.sector_law_stiffness``, the project's ONE implementation (seed 000
+The sector shape is ``rotor_env.physics.locks.sector_law_stiffness``, the project's ONE implementation (seed 000
 sec. 3, fig. 6: C_max on the retreating half with cosine ramps centred on the edges, faded in over some
 revolutions, units 29-30); these classes only evaluate it at the azimuth each blade will pass through
 during the coming control interval (the middle of the interval), read from the observation.
@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rotor_env.config import load_preset
-from rotor_env.locks import sector_law_stiffness
+from rotor_env.physics.locks import sector_law_stiffness
 
 from .base import Policy, PolicyContext
 
@@ -61,7 +61,7 @@ class SectorParams:
 
 
 class SectorLaw(Policy):
-    """A sector law evaluated with rotor_env.locks.sector_law_stiffness; the paper's law by default."""
+    """A sector law evaluated with rotor_env.physics.locks.sector_law_stiffness; the paper's law by default."""
 
     name = "sector"
 

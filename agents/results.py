@@ -320,7 +320,7 @@ def _optimized_physics(p: dict, rows, speeds) -> str:
     peak = max(_row(rows, "optimized", v)["root_moment_peak_Nm"] for v in speeds) / 1e3
     return (f"The optimised fixed law is at least half closed from ψ ≈ {closed:.0f}° to ψ ≈ {opened:.0f}° at "
             f"{p['level']:.2f} C_max (the paper's law: 180°-360° at C_max with its ramps centred on the edges): its "
-            f"spring (moment −C·(β − β_ref), rotor_env.locks) is already "
+            f"spring (moment −C·(β − β_ref), rotor_env.physics.locks) is already "
             f"{'engaged' if closed < 180.0 else 'not yet engaged'} when the blade leaves the advancing side at "
             f"ψ = 180°. Averaged over the table speeds "
             f"it lowers the retreating-side maximum α at r/R 0.98 by {drop('optimized'):.1f}° against the hinged "

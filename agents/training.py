@@ -1,6 +1,6 @@
 """PPO training of one seed, top to bottom (train.py is its command line).
 
-Data flow: config (agents/configs/ppo.toml + overrides) ─► batched env (rotor_env.vector_env, SB3 VecEnv
+Data flow: config (agents/configs/ppo.toml + overrides) ─► batched env (rotor_env.envs.vector_env, SB3 VecEnv
 adapter) ─► VecNormalize ─► PPO (MlpPolicy or agents.ppo.BladeSymmetricPolicy) with a CheckpointCallback
 (model + VecNormalize statistics every ``checkpoint_freq`` steps) and an EvalCallback on the validation
 conditions (keeps the best model) ─► ``final/model.zip`` + ``final/vecnormalize.pkl``, written atomically.
@@ -81,8 +81,8 @@ def train_one(cfg: dict[str, Any], run_dir: str | Path, seed: int, *, resume: bo
     from stable_baselines3.common.callbacks import CheckpointCallback, EvalCallback
     from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
+    from rotor_env.envs.vector_env import make_sb3_vec_env
     from rotor_env.io_utils import atomic_write_json
-    from rotor_env.vector_env import make_sb3_vec_env
 
     from .ppo import BladeSymmetricPolicy
 

@@ -22,8 +22,8 @@ import gymnasium as gym
 import numba
 import numpy as np
 
-from rotor_env.env import RotorSLESEnv
-from rotor_env.vector_env import RotorSLESVectorEnv
+from rotor_env.envs.rotor_sles import RotorSLESEnv
+from rotor_env.envs.vector_env import RotorSLESVectorEnv
 
 OPTS = {"speed_kmh": 330.0}
 
@@ -76,7 +76,8 @@ def first_reset_ms() -> float:
     """First reset in a fresh process (env built first): the trimmed states come from the disk cache."""
     import subprocess
     import sys
-    code = ("import time; from rotor_env.env import RotorSLESEnv; e = RotorSLESEnv(); t = time.perf_counter(); "
+    code = ("import time; from rotor_env.envs.rotor_sles import RotorSLESEnv; e = RotorSLESEnv(); "
+            "t = time.perf_counter(); "
             "e.reset(seed=0, options={'speed_kmh': 325.0}); print((time.perf_counter() - t) * 1e3)")
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=200)
     try:

@@ -4,7 +4,7 @@
 
 Case: mi8_v1 at 330 km/h, the half-disk sector law, the default (convergence-tested) discretisation.
 The jitted figure is Simulator.run with every output recorded (what the environment and the CLI use);
-the NumPy figure is classical RK4 over rotor_env.reference_numpy.rotor_rhs_numpy on the same packed
+the NumPy figure is classical RK4 over rotor_env.physics.reference_numpy.rotor_rhs_numpy on the same packed
 parameters. Compilation is excluded (one warm-up run first); each figure is the best of three timed runs.
 Prints one JSON line with --json:
 {"revs_per_s": ..., "numpy_revs_per_s": ..., "ratio": ..., "config": {...}}.
@@ -24,8 +24,8 @@ import time  # noqa: E402
 import numpy as np  # noqa: E402
 
 from rotor_env.config import load_preset  # noqa: E402
-from rotor_env.reference_numpy import rk4_numpy  # noqa: E402
-from rotor_env.simulator import FlightCondition, Simulator  # noqa: E402
+from rotor_env.physics.reference_numpy import rk4_numpy  # noqa: E402
+from rotor_env.sim.simulator import FlightCondition, Simulator  # noqa: E402
 
 
 def main() -> int:

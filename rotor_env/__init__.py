@@ -18,8 +18,8 @@ def _register() -> None:
     from gymnasium.envs.registration import register, registry
 
     if "RotorSLES-v0" not in registry:
-        register(id="RotorSLES-v0", entry_point="rotor_env.env:RotorSLESEnv",
-                 vector_entry_point="rotor_env.vector_env:RotorSLESVectorEnv",
+        register(id="RotorSLES-v0", entry_point="rotor_env.envs.rotor_sles:RotorSLESEnv",
+                 vector_entry_point="rotor_env.envs.vector_env:RotorSLESVectorEnv",
                  max_episode_steps=720)   # 20 revolutions of 36 steps (10°): the env's own default horizon
 
 
@@ -28,9 +28,9 @@ _register()
 
 def __getattr__(name: str):
     if name == "RotorSLESEnv":
-        from .env import RotorSLESEnv
+        from .envs.rotor_sles import RotorSLESEnv
         return RotorSLESEnv
     if name == "RotorSLESVectorEnv":
-        from .vector_env import RotorSLESVectorEnv
+        from .envs.vector_env import RotorSLESVectorEnv
         return RotorSLESVectorEnv
     raise AttributeError(f"module 'rotor_env' has no attribute {name!r}")

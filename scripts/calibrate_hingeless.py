@@ -31,7 +31,7 @@ from calibrate_common import blade_checks, build, load_toml, sig, write_values
 from scipy.optimize import least_squares
 
 from rotor_env.config import Preset, load_preset
-from rotor_env.structure import DEFAULT_N_ELEMENTS, solve_modes
+from rotor_env.physics.structure import DEFAULT_N_ELEMENTS, solve_modes
 
 PRESET = "hingeless_6blade"
 
@@ -174,7 +174,7 @@ def plot(preset: Preset, path: str) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from rotor_env.structure import interpolation_matrix
+    from rotor_env.physics.structure import interpolation_matrix
 
     table = model_table(preset)
     labels = list(TAB2[1.0])

@@ -45,7 +45,7 @@ from scipy.interpolate import PchipInterpolator
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from rotor_env.airfoils import AirfoilTable, write_airfoil  # noqa: E402
+from rotor_env.physics.airfoils import AirfoilTable, write_airfoil  # noqa: E402
 
 OUT_DIR = ROOT / "rotor_env" / "data" / "airfoils"
 IMG_DIR = ROOT / "docs" / "img"

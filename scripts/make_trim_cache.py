@@ -2,7 +2,7 @@
 
 For each preset, weight, lock law and lock model it trims speeds 250 … 420 km/h in ascending order, each
 warm-started from the previous speed's trim (continuation), and stores every result, converged or
-flagged, under its content hash (rotor_env.trim.trimmed_state / rotor_env.cache). A speed whose trim
+flagged, under its content hash (rotor_env.sim.trim.trimmed_state / rotor_env.sim.trim_cache). A speed whose trim
 fails is stored flagged (trim_converged false) and the next speed starts cold again.
 
     .venv/bin/python scripts/make_trim_cache.py                 # the default grid into the package
@@ -19,9 +19,9 @@ import time
 
 import numpy as np
 
-from rotor_env import cache
 from rotor_env.config import load_preset
-from rotor_env.trim import condition_preset, trim_cache_key, trimmed_state
+from rotor_env.sim import trim_cache as cache
+from rotor_env.sim.trim import condition_preset, trim_cache_key, trimmed_state
 
 # weights per preset, kg: the preset's own and ±~8 % within the published Mi-8 range (11,100 - 13,000 kg)
 # and Version II's 1,500 kgf less (seed 000 sec. 5.3)
@@ -40,7 +40,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     folder = cache.shipped_cache_dir() if args.out is None else args.out
     # look up and store in the target folder only: an entry in the user's cache must not stand in for a
-    # missing shipped one (rotor_env.cache.load reads $ROTOR_ENV_CACHE_DIR first)
+    # missing shipped one (rotor_env.sim.trim_cache.load reads $ROTOR_ENV_CACHE_DIR first)
     os.environ["ROTOR_ENV_CACHE_DIR"] = str(folder)
     n_ok = n_all = 0
     t0 = time.perf_counter()

@@ -9,7 +9,7 @@ from agents.base import PolicyContext
 from agents.evaluate import iqm, iqm_interval, probability_of_improvement, t_interval95
 from agents.laws import SectorLaw, SectorParams, make_law
 from rotor_env.config import load_preset
-from rotor_env.locks import sector_law_stiffness
+from rotor_env.physics.locks import sector_law_stiffness
 
 
 def _ctx(**kw):
@@ -35,7 +35,7 @@ def test_azimuths_and_inverse_action_mapping():
     np.testing.assert_allclose(np.degrees(ctx.blade_azimuths(_obs(ctx, psi))), psi, atol=1e-4)
     c = np.array([0.0, 1e5, 5e5, 1e6])
     np.testing.assert_allclose(ctx.stiffness_to_action(c), [-1.0, -0.8, 0.0, 1.0], atol=1e-7)
-    # log mapping: C = C_max (10^(d u) - 1)/(10^d - 1), u = (a+1)/2 (rotor_env.env docstring), inverted
+    # log mapping: C = C_max (10^(d u) - 1)/(10^d - 1), u = (a+1)/2 (rotor_env.envs.rotor_sles docstring), inverted
     lg = _ctx(action_mapping="log")
     a = lg.stiffness_to_action(c).astype(float)
     u = (a + 1) / 2
@@ -44,7 +44,7 @@ def test_azimuths_and_inverse_action_mapping():
 
 
 def test_sector_law_is_the_one_in_rotor_env():
-    # The agent evaluates rotor_env.locks.sector_law_stiffness at the middle of the coming interval,
+    # The agent evaluates rotor_env.physics.locks.sector_law_stiffness at the middle of the coming interval,
     # with the preset's edges, ramps and fade-in (seed 000 fig. 6, units 29-30).
     ctx = _ctx()
     law = SectorLaw().bind(ctx)

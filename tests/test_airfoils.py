@@ -1,4 +1,4 @@
-"""Airfoil tables and lookup (rotor_env/airfoils.py, data/airfoils/*.csv, scripts/make_airfoil_tables.py).
+"""Airfoil tables and lookup (rotor_env/physics/airfoils.py, data/airfoils/*.csv, scripts/make_airfoil_tables.py).
 
 Published values the tables are checked against (sources also in docs/airfoils.md):
 * thin-airfoil theory, lift slope 2π/rad, with the Prandtl–Glauert factor 1/√(1 − M²);
@@ -22,7 +22,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from rotor_env.airfoils import (
+from rotor_env.config import ConfigError, known_airfoils, load_preset
+from rotor_env.physics.airfoils import (
     AirfoilTable,
     load_airfoil,
     load_packed,
@@ -33,7 +34,6 @@ from rotor_env.airfoils import (
     stall_onset_numpy,
     write_airfoil,
 )
-from rotor_env.config import ConfigError, known_airfoils, load_preset
 
 ROOT = Path(__file__).resolve().parents[1]
 LB_MACH = (0.3, 0.4, 0.5, 0.6, 0.7)

@@ -2,7 +2,7 @@
 
 import pytest
 
-from rotor_env.atmosphere import isa
+from rotor_env.physics.atmosphere import isa
 
 
 @pytest.mark.parametrize(

@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from rotor_env import cache, load_preset
+from rotor_env import load_preset
+from rotor_env.sim import trim_cache as cache
 
 
 def test_key_depends_on_every_input():

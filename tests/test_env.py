@@ -20,7 +20,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from rotor_env import ConfigError
-from rotor_env.env import (
+from rotor_env.envs.rotor_sles import (
     DEFAULT_REWARD_WEIGHTS,
     OBS_BLADE_NAMES,
     OBS_ROTOR_NAMES,
@@ -246,7 +246,7 @@ def test_scenarios_run(scenario):
 
 
 def test_pack_flight_matches_the_simulator():
-    from rotor_env.simulator import FlightCondition, Simulator
+    from rotor_env.sim.simulator import FlightCondition, Simulator
     e = RotorSLESEnv(**FAST)
     tpl = _template(e.cfg)
     p = e.cfg.preset
@@ -261,7 +261,7 @@ def test_pack_flight_matches_the_simulator():
 
 def test_kernel_matches_simulator_step():
     """The env kernel integrates exactly the simulator's RK4 (the cached first stage changes nothing)."""
-    from rotor_env.simulator import Simulator
+    from rotor_env.sim.simulator import Simulator
     e = RotorSLESEnv(pilot_gain=0.0, **FAST)
     e.reset(seed=0, options={"speed_kmh": 320.0})
     b = e._b
@@ -288,7 +288,7 @@ def test_fresh_process_resets_from_the_cache_without_trimming():
     e = RotorSLESEnv(**FAST)
     for v in (300.0, 310.0, 320.0, 330.0):      # every grid point of the range is in the cache after this
         e.reset(seed=0, options={"speed_kmh": v})
-    code = ("from rotor_env import trim; from rotor_env.env import RotorSLESEnv; "
+    code = ("from rotor_env.sim import trim; from rotor_env.envs.rotor_sles import RotorSLESEnv; "
             "e = RotorSLESEnv(speed_range_kmh=(300, 330)); [e.reset(seed=s) for s in range(20)]; "
             "print(trim.SOLVE_COUNT)")
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 from gymnasium.vector import AutoresetMode
 
-from rotor_env.env import RotorSLESEnv
-from rotor_env.vector_env import RotorSLESSB3VecEnv, RotorSLESVectorEnv
+from rotor_env.envs.rotor_sles import RotorSLESEnv
+from rotor_env.envs.vector_env import RotorSLESSB3VecEnv, RotorSLESVectorEnv
 
 FAST = {"speed_range_kmh": (300.0, 330.0), "episode_revs": 1}   # 36 steps: episodes end inside the tests
 N = 3

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from rotor_env import load_preset
-from rotor_env.helicopter import INDUCED_POWER_FACTOR, level_flight
+from rotor_env.sim.helicopter import INDUCED_POWER_FACTOR, level_flight
 
 
 def test_hover_inflow_is_momentum_theory():

@@ -1,4 +1,4 @@
-"""The sector law, the stiffness actuator and the lock-model selection (rotor_env.locks)."""
+"""The sector law, the stiffness actuator and the lock-model selection (rotor_env.physics.locks)."""
 
 from __future__ import annotations
 
@@ -8,7 +8,13 @@ import numpy as np
 import pytest
 
 from rotor_env.config import ConfigError, load_preset
-from rotor_env.locks import actuator_step, lock_model_code, sector_law_params, sector_law_stiffness, sector_shape
+from rotor_env.physics.locks import (
+    actuator_step,
+    lock_model_code,
+    sector_law_params,
+    sector_law_stiffness,
+    sector_shape,
+)
 
 D = math.radians
 

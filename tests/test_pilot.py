@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 from rotor_env import load_preset
-from rotor_env import trim as T
-from rotor_env.pilot import Pilot, loop_spectral_radius, sector_command
-from rotor_env.simulator import Simulator
+from rotor_env.sim import trim as T
+from rotor_env.sim.pilot import Pilot, loop_spectral_radius, sector_command
+from rotor_env.sim.simulator import Simulator
 
 V330 = 330.0 / 3.6
 

@@ -11,11 +11,11 @@ import sys
 import numpy as np
 import pytest
 
-from rotor_env.aero import lookup_fast, make_fast_table
-from rotor_env.airfoils import load_airfoil, lookup, pack_airfoils
 from rotor_env.config import ConfigError, load_preset
-from rotor_env.loads import BL, EL, ROT, periodicity, stall_flags
-from rotor_env.simulator import FlightCondition, SimulationDiverged, Simulator
+from rotor_env.physics.aero import lookup_fast, make_fast_table
+from rotor_env.physics.airfoils import load_airfoil, lookup, pack_airfoils
+from rotor_env.physics.loads import BL, EL, ROT, periodicity, stall_flags
+from rotor_env.sim.simulator import FlightCondition, SimulationDiverged, Simulator
 
 
 @pytest.fixture(scope="module")
@@ -221,7 +221,7 @@ def test_lock_choice_visible_and_matters(mi8):
 
 def test_batched_kernel_equals_one_rotor_at_a_time(mi8):
     """rk4_advance_batch (a leading rotor axis, Brax-style) reproduces per-rotor runs bit for bit."""
-    from rotor_env.blade_dynamics import LAW_HOLD, rk4_advance_batch
+    from rotor_env.physics.kernel import LAW_HOLD, rk4_advance_batch
     sims = [Simulator(mi8, FlightCondition.level(mi8, v / 3.6)) for v in (250, 330)]
     n = 10
     cmd = np.array([np.full(5, 0.0), np.linspace(0, 1e6, 5)])

@@ -12,10 +12,10 @@ from __future__ import annotations
 
 import pytest
 
+from rotor_env.cli.simulate import summarize
 from rotor_env.config import load_preset
-from rotor_env.sim_cli import summarize
-from rotor_env.simulator import Simulator
-from rotor_env.trim import trimmed_state
+from rotor_env.sim.simulator import Simulator
+from rotor_env.sim.trim import trimmed_state
 
 TOL_DEG = 0.2            # α and stall margin, deg
 TOL_REL = {"flap_peak_to_peak_deg": 0.03, "root_moment_peak_Nm": 0.03, "moment_054_peak_Nm": 0.03,
@@ -24,7 +24,7 @@ TOL_STALL_AREA = 0.15    # relative, stall_area_fraction
 
 
 def _summary(law, lock_model, **kw):
-    # At the trimmed controls of the default discretisation (rotor_env.trim, read from the shipped grid):
+    # At the trimmed controls of the default discretisation (rotor_env.sim.trim, read from the shipped grid):
     # every result in this project is a trimmed rotor, and the question is what the discretisation does
     # there. (At untrimmed first-guess controls the rotor sits deeper in stall and the feathering-hinge
     # moment peak moved 3.7 % on halving the step: the stall break of the static tables excites torsion.)

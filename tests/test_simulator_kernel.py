@@ -18,12 +18,12 @@ import math
 import numpy as np
 import pytest
 
-from rotor_env.aero import atan2_fast, prandtl_tip_loss
-from rotor_env.blade_dynamics import E_AC_AFT, E_SWEEP_COS, E_SWEEP_SIN, N_WORK, rotor_eval
 from rotor_env.config import load_preset
-from rotor_env.loads import BL, EL, ROT
-from rotor_env.reference_numpy import rotor_rhs_numpy
-from rotor_env.simulator import FlightCondition, Simulator
+from rotor_env.physics.aero import atan2_fast, prandtl_tip_loss
+from rotor_env.physics.kernel import E_AC_AFT, E_SWEEP_COS, E_SWEEP_SIN, N_WORK, rotor_eval
+from rotor_env.physics.loads import BL, EL, ROT
+from rotor_env.physics.reference_numpy import rotor_rhs_numpy
+from rotor_env.sim.simulator import FlightCondition, Simulator
 
 
 def test_atan2_fast_within_two_ulp_of_libm_in_every_quadrant():
@@ -165,7 +165,7 @@ def test_kernel_has_no_reference_count_operations_left():
     passed to a non-inlined call defeated it). Compiles a fresh copy (inspection of cached code is off)."""
     from numba import njit
 
-    import rotor_env.blade_dynamics as bd
+    import rotor_env.physics.kernel as bd
 
     p = load_preset("mi8_v1")
     sim = Simulator(p, FlightCondition.level(p, 330 / 3.6))

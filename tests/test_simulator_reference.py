@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rotor_env.blade_dynamics import rotor_rhs
 from rotor_env.config import load_preset
-from rotor_env.reference_numpy import rotor_rhs_numpy
-from rotor_env.simulator import FlightCondition, Simulator
+from rotor_env.physics.kernel import rotor_rhs
+from rotor_env.physics.reference_numpy import rotor_rhs_numpy
+from rotor_env.sim.simulator import FlightCondition, Simulator
 
 
 @pytest.mark.parametrize("preset, kw", [

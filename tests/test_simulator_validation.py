@@ -1,6 +1,6 @@
 """Validation of the simulator kernel against closed-form results (issue item 9).
 
-Every case runs through the production kernel (rotor_env.blade_dynamics.rotor_eval) with the allowed
+Every case runs through the production kernel (rotor_env.physics.kernel.rotor_eval) with the allowed
 switches: linear lift, prescribed uniform inflow, central hinge, no tip loss, no gravity.
 """
 
@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 
 from rotor_env.config import load_preset
-from rotor_env.loads import BL, ROT
-from rotor_env.simulator import FlightCondition, Simulator, lock_number
-from rotor_env.structure import solve_modes
+from rotor_env.physics.loads import BL, ROT
+from rotor_env.physics.structure import solve_modes
+from rotor_env.sim.simulator import FlightCondition, Simulator, lock_number
 
 A_LIFT = 5.73
 
@@ -91,7 +91,7 @@ def _fe_flap(p, c):
 def test_basis_frequencies_match_full_eigen_analysis(c):
     """At any fixed C the reduced model diag(ω²) + C g gᵀ reproduces the FE flap frequencies (F0-F2)
     within 1 % (physics.md: 'at any fixed C, the basis's frequencies match the full eigen-analysis')."""
-    from rotor_env.blade_dynamics import basis_flap_frequencies
+    from rotor_env.physics.kernel import basis_flap_frequencies
     p = load_preset("mi8_v1")
     sim = Simulator(p, FlightCondition(speed_m_s=0.0, density_kg_m3=0.0))
     res, idx = _fe_flap(p, c)

@@ -1,4 +1,4 @@
-"""Tests of the rotating-beam finite-element model (rotor_env/structure.py) and its CLI.
+"""Tests of the rotating-beam finite-element model (rotor_env/physics/structure.py) and its CLI.
 
 Every check compares with a closed-form result, a published table, or an independent numerical solution
 of the same differential equation, with the source and the tolerance written beside it.
@@ -20,7 +20,7 @@ from scipy.optimize import brentq
 
 from rotor_env.cli import main as cli_main
 from rotor_env.config import ConfigError, load_preset, preset_from_dict
-from rotor_env.structure import (
+from rotor_env.physics.structure import (
     build_fe_model,
     fan_sweep,
     interpolation_matrix,

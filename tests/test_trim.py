@@ -13,10 +13,11 @@ import sys
 import numpy as np
 import pytest
 
-from rotor_env import cache, load_preset
-from rotor_env import trim as T
-from rotor_env.loads import ROT
-from rotor_env.sim_cli import summarize
+from rotor_env import load_preset
+from rotor_env.cli.simulate import summarize
+from rotor_env.physics.loads import ROT
+from rotor_env.sim import trim as T
+from rotor_env.sim import trim_cache as cache
 
 V330 = 330.0 / 3.6
 
@@ -150,7 +151,7 @@ def test_fresh_process_resets_from_shipped_cache(tmp_path):
     key = T.trim_cache_key(load_preset("mi8_v1"), V330, "sector")
     if not (cache.shipped_cache_dir() / f"{key}.npz").is_file():
         pytest.fail("the shipped grid lacks mi8_v1 330 km/h sector: run scripts/make_trim_cache.py")
-    code = ("from rotor_env import load_preset, trim as T; p = load_preset('mi8_v1');"
+    code = ("from rotor_env import load_preset; from rotor_env.sim import trim as T; p = load_preset('mi8_v1');"
             "r = [T.trimmed_state(p, 330/3.6, law) for law in ('hinged', 'sector')];"
             "print(T.SOLVE_COUNT, all(x.from_cache and x.trim_converged for x in r))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120,
@@ -159,7 +160,7 @@ def test_fresh_process_resets_from_shipped_cache(tmp_path):
 
 
 def test_trim_cli_json(tmp_path):
-    out = subprocess.run([sys.executable, "-c", "import sys; from rotor_env.trim_cli import run_trim;"
+    out = subprocess.run([sys.executable, "-c", "import sys; from rotor_env.cli.trim import run_trim;"
                           "import argparse; a = argparse.Namespace(preset='mi8_v1', speed_kmh=330.0, law='hinged',"
                           "lock_model=None, stiffness=None, json=True); sys.exit(run_trim(a))"],
                          capture_output=True, text=True, timeout=120, env={**os.environ, "ROTOR_ENV_CACHE_DIR": str(tmp_path)})

@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 
 from rotor_env.config import load_preset
-from rotor_env.helicopter import level_flight
-from rotor_env.loads import ROT
-from rotor_env.trim import simulate_trimmed, trimmed_state
-from rotor_env.validation import (
+from rotor_env.physics.loads import ROT
+from rotor_env.sim.helicopter import level_flight
+from rotor_env.sim.trim import simulate_trimmed, trimmed_state
+from validation.cases import (
     clean_speed_kmh,
     harmonics,
     metrics,
@@ -230,8 +230,8 @@ def test_figs7_8_reduced_rotor_speed_smaller_tip_torsion(hingeless_400):
 def test_fig8_torsion_cycles_follow_the_first_torsion_mode():
     # seed 002: the torsion cycles per revolution correspond to T0 (Tab. 2: 4.55/rev); the largest harmonic
     # of the tip torsion above 1/rev within 1/rev of the model's T0
-    from rotor_env.loads import BL
-    from rotor_env.structure import solve_modes
+    from rotor_env.physics.loads import BL
+    from rotor_env.physics.structure import solve_modes
     p = load_preset("hingeless_6blade")
     tr = trimmed_state(p, 400 * KMH, "hinged")
     sim, res = simulate_trimmed(p, tr, 2)

@@ -2,15 +2,20 @@
 
 Each subcommand's arguments are declared here, so ``rotor-env --help`` is the one place that lists the
 interface; the work is done by the module that owns the physics (imported lazily so ``--help`` is fast).
+Commands of the layers above the library (the main job ``run``, which trains and evaluates agents) are
+added by those layers through ``extra_commands`` (see :class:`Command` and ``agents/cli.py``), so the
+library never imports them: the installed ``rotor-env`` script is ``agents.cli:main``, which has them all;
+``python -m rotor_env`` has the library's commands only.
 """
 
 from __future__ import annotations
 
 import argparse
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from typing import NamedTuple
 
-from .config import ConfigError
+from ..config import ConfigError
 
 
 def _positive_float(text: str) -> float:
@@ -47,7 +52,17 @@ def _add_condition_args(p: argparse.ArgumentParser, hover_allowed: bool) -> None
                         "engagement angle)")
 
 
-def build_parser() -> argparse.ArgumentParser:
+class Command(NamedTuple):
+    """A subcommand contributed by a layer above the library: ``add_arguments(parser)`` declares its
+    arguments, ``run(args)`` does the work and returns the exit status."""
+
+    name: str
+    help: str
+    add_arguments: Callable[[argparse.ArgumentParser], None]
+    run: Callable[[argparse.Namespace], int]
+
+
+def build_parser(extra_commands: Sequence[Command] = ()) -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="rotor-env",
         description="Aeroelastic rotor model with flapping-hinge locks (SLES): structure, simulation, reports.")
@@ -74,7 +89,7 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("simulate", help="aeroelastic rotor simulation under a lock law (seed 000 figs. 8-15)",
                        description="Runs the jitted rotor simulator (elastic blades, blade-element aerodynamics, "
                                    "inflow, the SLES lock) for a flight condition and prints the periodic "
-                                   "response's figures. Trimmed by default (rotor_env.trim: collective, cyclics "
+                                   "response's figures. Trimmed by default (rotor_env.sim.trim: collective, cyclics "
                                    "and shaft pitch meet the simplified helicopter's force and moment targets, "
                                    "cached on disk); control flags fly those controls untrimmed (first guesses for "
                                    "the others) and report trim_converged false.")
@@ -107,45 +122,39 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--json", action="store_true", help="print JSON")
 
     sub.add_parser("presets", help="list the shipped presets")
-
-    r = sub.add_parser("run", help="the README's main job: modes, trim, a short PPO training run and its "
-                                   "evaluation against the sector law; writes OUT/report.md with plots")
-    r.add_argument("--out", default="out", help="output folder (default out/)")
-    r.add_argument("--preset", default="mi8_v1", help="preset (default mi8_v1)")
-    r.add_argument("--train-timesteps", type=int, default=None, metavar="N",
-                   help="env steps of the short PPO run (default 65536)")
-    r.add_argument("--resume", action="store_true", help="continue an interrupted main job's training")
+    for cmd in extra_commands:
+        cmd.add_arguments(sub.add_parser(cmd.name, help=cmd.help, description=cmd.help))
     return p
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+def main(argv: Sequence[str] | None = None, extra_commands: Sequence[Command] = ()) -> int:
+    args = build_parser(extra_commands).parse_args(argv)
+    extra = {cmd.name: cmd for cmd in extra_commands}
     try:
         if getattr(args, "preset", None) is not None:
             # Validate the preset before importing any physics module: a bad name or file is a clear
             # error naming the field, never a traceback from deep inside.
-            from .config import load_preset
+            from ..config import load_preset
             load_preset(args.preset)
         if args.command == "modes":
-            from .structure_cli import run_modes
+            from .structure import run_modes
             return run_modes(args)
         if args.command == "fan":
-            from .structure_cli import run_fan
+            from .structure import run_fan
             return run_fan(args)
         if args.command == "simulate":
-            from .sim_cli import run_simulate
+            from .simulate import run_simulate
             return run_simulate(args)
         if args.command == "trim":
-            from .trim_cli import run_trim
+            from .trim import run_trim
             return run_trim(args)
         if args.command == "presets":
-            from .config import known_presets, load_preset
+            from ..config import known_presets, load_preset
             for name in known_presets():
                 print(f"{name:20s} {load_preset(name).description}")
             return 0
-        if args.command == "run":
-            from .report import run_main_job
-            return run_main_job(args)
+        if args.command in extra:
+            return extra[args.command].run(args)
     except ConfigError as exc:
         print(f"rotor-env: error: {exc}", file=sys.stderr)
         return 2

@@ -1,6 +1,6 @@
 """Independent, vectorised NumPy implementation of the rotor right-hand side (issue item 9, last bullet).
 
-Written from the equations in rotor_env.blade_dynamics / aero / inflow (not the jitted code with the JIT
+Written from the equations in rotor_env.physics.kernel / aero / inflow (not the jitted code with the JIT
 off): whole-rotor arrays (n_blades, n_elements), ``np.arctan2``, a bilinear table lookup through
 ``np.searchsorted`` on the reconstructed grids, matrix products for the modal sums and projections. It
 reads the same packed parameters ``P`` as the kernel, so tests/test_simulator_reference.py can compare the
@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from .blade_dynamics import E_AF, E_CHORD, E_DR, E_R, E_TWIST, S
+from .kernel import E_AF, E_CHORD, E_DR, E_R, E_TWIST, S
 
 __all__ = ["rotor_rhs_numpy", "rk4_numpy"]
 

@@ -1,4 +1,5 @@
-"""The README's main job (``make run`` / ``rotor-env run``): on the embedded default (mi8_v1), the blade's
+"""The README's main job (``make run`` = ``python -m agents run``; also ``rotor-env run``): on the embedded
+default (mi8_v1), the blade's
 modes and fan plot, the trimmed rotor hinged and with the sector law at 330 km/h, a short PPO training
 run and an evaluation of it against the paper's sector law, written as ``OUT/report.md`` with its plots.
 Everything is written atomically; each stage prints a progress line (training shows a progress bar).
@@ -11,8 +12,8 @@ import json
 import time
 from pathlib import Path
 
-from .config import load_preset
-from .io_utils import atomic_write_text
+from rotor_env.config import load_preset
+from rotor_env.io_utils import atomic_write_text
 
 # The embedded default: small enough for about 5 minutes on 2 cores, big enough to show every stage.
 MAIN_JOB = {"speed_kmh": 330.0, "eval_speeds_kmh": (320.0, 330.0), "train_timesteps": 65536, "n_envs": 8,
@@ -24,14 +25,14 @@ def _progress(step: int, total: int, what: str) -> None:
 
 
 def run_main_job(args: argparse.Namespace) -> int:
-    from agents.evaluate import evaluate, summarize
-    from agents.reporting import comparison_plots, markdown_table, policy_factory
-    from agents.training import load_config, train_one
+    from rotor_env.cli.simulate import summarize as sim_summary
+    from rotor_env.cli.structure import run_fan
+    from rotor_env.physics.structure import solve_modes
+    from rotor_env.sim.trim import simulate_trimmed, trimmed_state
 
-    from .sim_cli import summarize as sim_summary
-    from .structure import solve_modes
-    from .structure_cli import run_fan
-    from .trim import simulate_trimmed, trimmed_state
+    from .evaluate import evaluate, summarize
+    from .reporting import comparison_plots, markdown_table, policy_factory
+    from .training import load_config, train_one
 
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)

@@ -1,21 +1,21 @@
 """The validation report (issue 5): the model's numbers beside every figure statement of the seeds.
 
-    python -m rotor_env.validation                  # every case, writes docs/validation.md + docs/img/val_*.png
-    python -m rotor_env.validation --quick          # fewer sweep points and speeds (a few minutes less)
-    python -m rotor_env.validation --only sweeps v1_330   # re-run some cases, keep the other sections
-    python -m rotor_env.validation --list           # the case names
+    python -m validation                  # every case, writes docs/validation.md + docs/img/val_*.png
+    python -m validation --quick          # fewer sweep points and speeds (a few minutes less)
+    python -m validation --only sweeps v1_330   # re-run some cases, keep the other sections
+    python -m validation --list           # the case names
 
 Every number in docs/validation.md is computed here from the simulator and trim APIs
-(:func:`rotor_env.trim.trimmed_state`, :func:`rotor_env.trim.simulate_trimmed`,
-:func:`rotor_env.sim_cli.summarize`, :class:`rotor_env.simulator.Simulator`,
-:func:`rotor_env.helicopter.level_flight`, :mod:`rotor_env.structure`); nothing is typed in by hand except
+(:func:`rotor_env.sim.trim.trimmed_state`, :func:`rotor_env.sim.trim.simulate_trimmed`,
+:func:`rotor_env.cli.simulate.summarize`, :class:`rotor_env.sim.simulator.Simulator`,
+:func:`rotor_env.sim.helicopter.level_flight`, :mod:`rotor_env.physics.structure`); nothing is typed in by hand except
 the seeds' own numbers and the reasons. Agreement is decided by the stated criterion of each row
 (``_agree_*`` helpers and the ``crit`` texts), never by adjusting the model: where a seed and the model
 disagree, the row says so and gives the evidence that explains it.
 
 Each case writes one section of the report between ``<!-- section:NAME -->`` markers, with its rows as JSON
 in a comment, so ``--only`` can re-run a case and rebuild the summary table from every section's rows.
-Trims are taken from (and stored in) the trim cache (rotor_env.cache): the shipped grid covers mi8_v1 and
+Trims are taken from (and stored in) the trim cache (rotor_env.sim.trim_cache): the shipped grid covers mi8_v1 and
 mi8_v2; the sweeps and the other presets are trimmed on first use (about 0.3-3 s each) and then cached.
 """
 
@@ -35,11 +35,11 @@ from pathlib import Path
 
 import numpy as np
 
-from . import cache
-from .config import Preset, load_preset
-from .io_utils import atomic_write_bytes, atomic_write_text
-from .loads import BL, EL, ROT
-from .simulator import FlightCondition, SimResult, SimulationDiverged, Simulator
+from rotor_env.config import Preset, load_preset
+from rotor_env.io_utils import atomic_write_bytes, atomic_write_text
+from rotor_env.physics.loads import BL, EL, ROT
+from rotor_env.sim import trim_cache as cache
+from rotor_env.sim.simulator import FlightCondition, SimResult, SimulationDiverged, Simulator
 
 __all__ = ["CASES", "Row", "Section", "metrics", "main", "trimmed_run", "pullup_run", "clean_speed_kmh",
            "pareto_front", "harmonics", "DOCS_DIR"]
@@ -168,7 +168,7 @@ def harmonics(y: np.ndarray, n_max: int = 6) -> np.ndarray:
 
 
 def metrics(res: SimResult, sim: Simulator) -> dict:
-    """:func:`rotor_env.sim_cli.summarize` plus the extra figures the report needs (last revolution).
+    """:func:`rotor_env.cli.simulate.summarize` plus the extra figures the report needs (last revolution).
 
     Added: ψ of the smallest stall margin at r/R 0.98 and 0.91 (retreating side, any blade), flapping
     peak-to-peak on the retreating and the advancing half separately, mean flap angle, blade pitch at
@@ -177,7 +177,7 @@ def metrics(res: SimResult, sim: Simulator) -> dict:
     thrust peak-to-peak and its N_b/rev amplitude, and the peak α over the disk outside reverse and slow
     flow (U_T > 0.1 ΩR, the stall metric's filter) with its ψ and r/R.
     """
-    from .sim_cli import summarize
+    from rotor_env.cli.simulate import summarize
     s = summarize(res, sim)
     sl = res.last_revs(1)
     bl = res.blade[sl]
@@ -231,7 +231,7 @@ def trimmed_run(preset: Preset, v_kmh: float, law: str = "hinged", lock_model: s
     ``ladder`` a failed warm solve first tries the stiffness in steps of ¼ from the warm state. Failed trims
     are stored flagged in the cache and returned with their last finite state (metrics None if even that
     diverges)."""
-    from .trim import simulate_trimmed, trim, trim_cache_key, trimmed_state
+    from rotor_env.sim.trim import simulate_trimmed, trim, trim_cache_key, trimmed_state
     v = v_kmh * KMH
     key = trim_cache_key(preset, v, law, lock_model, stiffness)
     hit = cache.load(key)
@@ -370,7 +370,7 @@ V1_RUNS = (("hinged", "hinged", None), ("sector, spring", "sector", "spring"),
 @case("v1_330", "Seed 000, Version I (mi8_v1) at 330 km/h: hinged rotor against the half-disk sector law, "
       "figs. 8-15")
 def case_v1_330(ctx: Ctx) -> tuple[str, list[Row]]:
-    from .sim_cli import write_plots
+    from rotor_env.cli.simulate import write_plots
     p = load_preset("mi8_v1")
     C = p.lock.c_max_Nm_per_rad
     out, runs = {}, []
@@ -530,7 +530,7 @@ def case_v1_330(ctx: Ctx) -> tuple[str, list[Row]]:
                   "yes" if t.trim_converged else "**no**",
                   ", ".join(f"{v:.0f}" for v in t.residual_vector), f"{fr[lab]['power_kW']:.0f}"]
                  for lab, t in trs.items()]
-    body = f"""mi8_v1 at {p.helicopter.mass_kg:.0f} kg, 330 km/h, every rotor trimmed (rotor_env.trim: vertical and
+    body = f"""mi8_v1 at {p.helicopter.mass_kg:.0f} kg, 330 km/h, every rotor trimmed (rotor_env.sim.trim: vertical and
 propulsive force, hub roll and pitch moment), the sector law 180°-360° with
 {p.sector_law.ramp_width_deg:.0f}° cosine ramps at C = {C:.0e} N·m/rad, fully faded in; the spring lock about the
 hub plane and the hydraulic lock (valve model,
@@ -582,8 +582,8 @@ def _sweep_plan(quick: bool) -> dict[str, list]:
 def _basis_check(preset: Preset, c: float) -> float:
     """Largest relative error of the reduced model's first three flap frequencies at stiffness C against the
     full FE eigen-analysis (docs/simulator.md's accuracy statement), for the basis spanning 0..C_max."""
-    from .blade_dynamics import basis_flap_frequencies
-    from .structure import solve_modes
+    from rotor_env.physics.kernel import basis_flap_frequencies
+    from rotor_env.physics.structure import solve_modes
     sim = Simulator(preset, FlightCondition.level(preset, 330.0 * KMH))
     red = basis_flap_frequencies(sim.basis, c)[:3]
     full = solve_modes(preset, stiffness_Nm_per_rad=c)
@@ -593,7 +593,7 @@ def _basis_check(preset: Preset, c: float) -> float:
 
 @case("sweeps", "The trade-off the agent faces: the fixed sector family at 330 and 360 km/h (issue item 2)")
 def case_sweeps(ctx: Ctx) -> tuple[str, list[Row]]:
-    from .trim import trim, trim_cache_key
+    from rotor_env.sim.trim import trim, trim_cache_key
     plt = _plt()
     base = load_preset("mi8_v1")
     plan = _sweep_plan(ctx.quick)
@@ -758,7 +758,7 @@ def case_sweeps(ctx: Ctx) -> tuple[str, list[Row]]:
                             "yes" if free else "no",
                             f"{len(free)} of {len(ok)} converged laws reach margin ≥ 0 at r/R 0.98; the stall area "
                             f"falls by at most {100 * (1 - best['m']['stall_area_fraction'] / max(h0, 1e-12)):.0f} %"))
-    from .structure import solve_modes
+    from rotor_env.physics.structure import solve_modes
     f2 = {c: solve_modes(base, stiffness_Nm_per_rad=c).by_label()["F2"] for c in plan["C"]}
     for v in (330.0, 360.0):
         for lm in ("spring", "hydraulic"):
@@ -1110,8 +1110,8 @@ def _match_collective(p: Preset, cyc: tuple[float, float], lo: float, hi: float,
 @case("light", "Seed 001, light helicopter (light_3blade) at 180 km/h: collective and mixed pull-ups (figs. 6-12), "
       "power against speed (fig. 2)")
 def case_light(ctx: Ctx) -> tuple[str, list[Row]]:
-    from .helicopter import level_flight
-    from .sim_cli import write_plots
+    from rotor_env.cli.simulate import write_plots
+    from rotor_env.sim.helicopter import level_flight
     plt = _plt()
     p = load_preset("light_3blade")
     tr, sim_l, res_l, ml = trimmed_run(p, 180.0, "hinged")
@@ -1190,7 +1190,7 @@ def case_light(ctx: Ctx) -> tuple[str, list[Row]]:
         tpw.append((v, m2["power_kW"] if (m2 is not None and t2.trim_converged) else None,
                     math.degrees(t2.controls["shaft_pitch_rad"]) if t2.trim_converged else None))
     fig, axes = plt.subplots(1, 2, figsize=(11, 3.8))
-    axes[0].plot(vs, pw, label="simplified helicopter (rotor_env.helicopter)")
+    axes[0].plot(vs, pw, label="simplified helicopter (rotor_env.sim.helicopter)")
     ok = [(v, x) for v, x, _ in tpw if x is not None]
     axes[0].plot([v for v, _ in ok], [x for _, x in ok], "o", label="trimmed elastic rotor (shaft power)")
     axes[0].axvline(vs[i_min], color="k", ls=":", lw=1)
@@ -1357,7 +1357,7 @@ def _omega_variant(p: Preset, frac: float) -> Preset:
 def _hingeless_run(p: Preset, v_kmh: float, n_revs: int):
     """Trimmed (if the trim meets its residuals) or first-guess run of ``n_revs`` revolutions; returns
     (how, TrimResult | None, Simulator, SimResult, metrics)."""
-    from .trim import simulate_trimmed, trimmed_state
+    from rotor_env.sim.trim import simulate_trimmed, trimmed_state
     tr = trimmed_state(p, v_kmh * KMH, "hinged")
     resid_ok = bool(np.all(np.abs(tr.residual_vector) <= tr.tolerances.vector()))
     if tr.trim_converged:
@@ -1379,9 +1379,9 @@ def _hingeless_run(p: Preset, v_kmh: float, n_revs: int):
 @case("hingeless", "Seed 002, hingeless six-bladed compound (hingeless_6blade) at 200, 300, 400 km/h, 100 % and 90 % "
       "rotor speed (figs. 6-11), and the conventional version's power (fig. 3)")
 def case_hingeless(ctx: Ctx) -> tuple[str, list[Row]]:
-    from .airfoils import load_airfoil, lookup_numpy, pack_airfoils
-    from .helicopter import level_flight
-    from .sim_cli import write_plots
+    from rotor_env.cli.simulate import write_plots
+    from rotor_env.physics.airfoils import load_airfoil, lookup_numpy, pack_airfoils
+    from rotor_env.sim.helicopter import level_flight
     plt = _plt()
     base = load_preset("hingeless_6blade")
     n_revs = 20 if ctx.quick else 40
@@ -1440,7 +1440,7 @@ def case_hingeless(ctx: Ctx) -> tuple[str, list[Row]]:
         tip_aero[frac] = (math.degrees(float(a)), float(mach), float(cl), float(cm), af)
     harm_t = harmonics(np.degrees(runs[(1.0, 400.0)][3].blade[runs[(1.0, 400.0)][3].last_revs(1), 0, BL.PHI_TIP]), 8)
     n_dom = int(np.argmax(harm_t[2:]) + 2)
-    from .structure import solve_modes
+    from rotor_env.physics.structure import solve_modes
     t0 = solve_modes(base).by_label()["T0"]
 
     rows = []
@@ -1599,7 +1599,7 @@ def case_hingeless(ctx: Ctx) -> tuple[str, list[Row]]:
     body = f"""hingeless_6blade (2,500 kg; structure fitted to seed 002 Tab. 2 within 2.2 %, docs/structure.md) in its
 compound form (wing lift share {base.helicopter.wing_lift_share:g}, propeller thrust share
 {base.helicopter.propeller_thrust_share:g}: the rotor's targets are 70 % of the weight and no propulsive force). Each
-case is trimmed by the simulator's trim (rotor_env.trim) and then run {n_revs} revolutions (the seed's 40) from the
+case is trimmed by the simulator's trim (rotor_env.sim.trim) and then run {n_revs} revolutions (the seed's 40) from the
 trimmed state; the lightly damped lag mode of the hingeless blade (no lag damper) decays slowly, so a few trims
 meet their residuals but not the periodicity test after their 10 settling revolutions: they are flown with the
 trimmed controls and marked so (the periodicity after the {n_revs} revolutions is in the last column).
@@ -1633,7 +1633,7 @@ TAB2 = {1.0: {"F0": 1.072, "F1": 2.659, "F2": 4.941, "F3": 7.497, "C0": 0.616, "
 
 @case("structure", "Blade structure: seed 000 fig. 7 (resonances of the locked blade) and seed 002 Tab. 2 (recheck)")
 def case_structure(ctx: Ctx) -> tuple[str, list[Row]]:
-    from .structure import fan_crossings, solve_modes
+    from rotor_env.physics.structure import fan_crossings, solve_modes
     p = load_preset("mi8_v1")
     _x, _c, cr = fan_crossings(p, harmonics=[5, 8], n_per_motion=5)
     f2 = [c["c_Nm_per_rad"] for c in cr if c["label"] == "F2" and c["harmonic"] == 5]
@@ -1658,7 +1658,8 @@ def case_structure(ctx: Ctx) -> tuple[str, list[Row]]:
                     "fitted within physical bounds (docs/structure.md § 3, criterion 3 %); the torsion modes' speed "
                     "dependence cannot be followed exactly (propeller moment gives a Southwell coefficient of 1)"))
     body = f"""A recheck of docs/structure.md with the current code: the fan crossings of mi8_v1
-(rotor_env.structure.fan_crossings) and Tab. 2 of seed 002 for hingeless_6blade (solve_modes at 100 % and 90 % rotor
+(rotor_env.physics.structure.fan_crossings) and Tab. 2 of seed 002 for hingeless_6blade (solve_modes at 100 % and
+90 % rotor
 speed).
 
 {_table(['Ω', 'mode', 'Tab. 2', 'model', 'error'], trows)}
@@ -1672,20 +1673,20 @@ speed).
 
 HEADER = """# Validation: the model beside the seeds' figure statements
 
-Generated by `python -m rotor_env.validation` (rotor_env/validation.py); do not edit by hand, edit the generator
+Generated by `python -m validation` (validation/); do not edit by hand, edit the generator
 and re-run it. `--quick` uses fewer sweep points and speeds, `--only NAME ...` re-runs some sections and keeps
 the others, `--slow` adds the long cases. Every number comes from the simulator and trim APIs of this
 repository; the seeds' numbers are quoted from their text (the figures themselves are not in the seeds: their
 captions and the sentences around them say what they show).
 
-Trims come from the trim cache (rotor_env.cache: the user folder first, then the grid shipped in the package)
+Trims come from the trim cache (rotor_env.sim.trim_cache: the user folder first, then the grid shipped in the package)
 or are solved and stored there. A trim converges anywhere inside its tolerances (0.5 % of weight, 1 kN·m), so a
 trim stored earlier from another warm start can move a figure in its last digit (e.g. a stall area of 2.70 % against
 2.74 %); `--fresh` trims into an empty temporary cache and reads only the shipped grid, as on a fresh clone. This
 file was generated that way when the last line below says so.
 
 Conventions: ψ = 90° advancing, 270° retreating; "stall margin" = α_crit(M) − α (negative: stalled) on the
-retreating side (180° < ψ < 360°); "stall area" = rotor_env.loads' one metric (share of the disk, weighted by
+retreating side (180° < ψ < 360°); "stall area" = rotor_env.physics.loads' one metric (share of the disk, weighted by
 r·dr·dψ, of retreating elements with U_T > 0.1 ΩR above α_crit(M)); moments are peaks over the blades in the
 last revolution; every mi8 rotor is trimmed (vertical and propulsive force, hub roll and pitch moments) unless a
 row says otherwise. Agreement: **yes** = the seed's statement holds in the model by the row's stated
@@ -1744,7 +1745,7 @@ def write_report(path: Path, new: dict[str, Section], quick: bool, fresh: bool =
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m rotor_env.validation", description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(prog="python -m validation", description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="fewer sweep points and speeds")
     ap.add_argument("--only", nargs="+", metavar="NAME", help="run only these cases (others kept from the file)")
     ap.add_argument("--slow", action="store_true", help="include the slow cases")

@@ -1,9 +1,9 @@
 """The Gymnasium environment ``RotorSLES-v0``: learn per-blade flapping-hinge lock schedules (SLES, seed 000).
 
 The class docstring is the reference (Gymnasium style); docs/environment.md explains the reward scales
-and records the benchmark. The physics runs in :mod:`rotor_env.env_kernel` (one jitted call per step for
+and records the benchmark. The physics runs in :mod:`rotor_env.envs.kernel` (one jitted call per step for
 one or many rotors); :class:`RotorBatch` holds the arrays of a batch of rotors and is shared with the
-natively batched vector env (:mod:`rotor_env.vector_env`), so N single envs and one batch of N run the
+natively batched vector env (:mod:`rotor_env.envs.vector_env`), so N single envs and one batch of N run the
 same code.
 """
 
@@ -18,15 +18,14 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from . import cache
-from . import env_kernel as K
-from .atmosphere import isa
-from .blade_dynamics import N_WORK, S
-from .config import ConfigError, Preset, load_preset
-from .loads import BL, EL, ROT
-from .pilot import DEFAULT_GAIN, DEFAULT_MAX_STEP_RAD, control_update
-from .simulator import DEFAULT_DPSI_DEG, FlightCondition, Simulator, pack_flight
-from .trim import (
+from ..config import ConfigError, Preset, load_preset
+from ..physics.atmosphere import isa
+from ..physics.kernel import N_WORK, S
+from ..physics.loads import BL, EL, ROT
+from ..sim import trim_cache as cache
+from ..sim.pilot import DEFAULT_GAIN, DEFAULT_MAX_STEP_RAD, control_update
+from ..sim.simulator import DEFAULT_DPSI_DEG, FlightCondition, Simulator, pack_flight
+from ..sim.trim import (
     RESIDUAL_NAMES,
     blade_weight_N,
     condition_preset,
@@ -34,6 +33,7 @@ from .trim import (
     trimmed_state,
     wind_axis_loads,
 )
+from . import kernel as K
 
 __all__ = ["RotorSLESEnv", "RotorBatch", "EnvConfig", "DEFAULT_REWARD_WEIGHTS", "ACTION_MODES", "ACTION_MAPPINGS",
            "SCENARIOS", "OBS_BLADE_NAMES", "OBS_ROTOR_NAMES", "TRIM_GRID_SPEEDS_KMH", "STATIONS_R_OVER_R"]
@@ -247,7 +247,7 @@ def _trim_point(cfg: EnvConfig, mass_kg: float, altitude_m: float, speed_kmh: fl
                 ) -> tuple | None:
     """(y, act, t, controls (4,), jacobian (4, 4)) at a grid speed: the hinged trim's periodic state and
     controls (the episode starts with the locks open) and the sector trim's sensitivity (the pilot's J,
-    rotor_env.pilot: the representative SLES-on rotor). From the trim cache (the user folder, then the
+    rotor_env.sim.pilot: the representative SLES-on rotor). From the trim cache (the user folder, then the
     shipped grid); trimmed and stored on a miss, unless ``load_only`` (then None on a miss)."""
     key = (_preset_key(cfg.preset), cfg.lock_model, mass_kg, altitude_m, speed_kmh)
     hit = _TRIMS.get(key)
@@ -256,7 +256,7 @@ def _trim_point(cfg: EnvConfig, mass_kg: float, altitude_m: float, speed_kmh: fl
     cp = _cond_preset(cfg.preset, mass_kg, altitude_m)
     v = speed_kmh / 3.6
     if load_only:
-        from .trim import TrimResult, trim_cache_key
+        from ..sim.trim import TrimResult, trim_cache_key
         arrays = [cache.load(trim_cache_key(cp, v, law, lm)) for law, lm in (("hinged", None),
                                                                             ("sector", cfg.lock_model))]
         if any(a is None for a in arrays):
@@ -296,7 +296,7 @@ def _preload(cfg: EnvConfig) -> None:
 
 def _pack_flight(sc: np.ndarray, qg: np.ndarray, template: Simulator, speed_m_s: float, rho: float, a: float,
                  x: np.ndarray, gust_m_s: float = 0.0) -> None:
-    """The flight-dependent packed parameters of one rotor (rotor_env.simulator.pack_flight on a copy of the
+    """The flight-dependent packed parameters of one rotor (rotor_env.sim.simulator.pack_flight on a copy of the
     template's scalars) and its generalised weight per unit gravity."""
     sc[:] = template.P[0]
     pack_flight(sc, speed_m_s, rho, a, x, template.P[0][S.G_NORMAL] != 0.0, gust_up_m_s=gust_m_s)
@@ -311,7 +311,7 @@ def _pack_flight(sc: np.ndarray, qg: np.ndarray, template: Simulator, speed_m_s:
 class RotorBatch:
     """State arrays and bookkeeping of ``n`` independent rotors of one configuration.
 
-    Used by :class:`RotorSLESEnv` (n = 1) and :class:`rotor_env.vector_env.RotorSLESVectorEnv`. Every
+    Used by :class:`RotorSLESEnv` (n = 1) and :class:`rotor_env.envs.vector_env.RotorSLESVectorEnv`. Every
     per-rotor random draw uses the generator passed to :meth:`reset_one`, so a rotor's trajectory depends
     only on its own seed and actions.
     """
@@ -572,7 +572,7 @@ class RotorBatch:
         return r
 
     def _pilot(self, i: int) -> None:
-        # the pilot's update rule (rotor_env.pilot.control_update) on this rotor's arrays
+        # the pilot's update rule (rotor_env.sim.pilot.control_update) on this rotor's arrays
         self.X[i], dx = control_update(self.X[i], self._measure(i), self.JINV[i], self.cfg.pilot_gain,
                                        DEFAULT_MAX_STEP_RAD)
         self.PILOT_EFFORT[i] = float(np.sum(np.abs(dx)))
@@ -685,8 +685,8 @@ class RotorSLESEnv(gym.Env):
     hinge) to C_max (hinge locked). Locking the retreating blades lets the pilot's cyclic offload them
     and shrinks the stall zone, at the price of root bending moment. The agent chooses every blade's lock
     stiffness once per control interval (10° of azimuth by default) while a per-revolution autopilot
-    (rotor_env.pilot) holds the helicopter's force and moment balance, so no policy wins by unloading
-    the rotor. The physics is the project's aeroelastic rotor model (rotor_env.simulator: elastic flap,
+    (rotor_env.sim.pilot) holds the helicopter's force and moment balance, so no policy wins by unloading
+    the rotor. The physics is the project's aeroelastic rotor model (rotor_env.sim.simulator: elastic flap,
     lag and torsion, blade-element aerodynamics with airfoil tables and stall, Drees inflow), advanced
     by jitted RK4 steps of 5°.
 
@@ -723,7 +723,7 @@ class RotorSLESEnv(gym.Env):
 
     | index (rotor, from 9·N_b) | name | meaning | scale |
     |---|---|---|---|
-    | +0 | hub_roll | hub roll moment (rotor_env.loads sign convention) | / (N_b·M_allow) |
+    | +0 | hub_roll | hub roll moment (rotor_env.physics.loads sign convention) | / (N_b·M_allow) |
     | +1 | hub_pitch | hub pitch moment, positive nose-up | / (N_b·M_allow) |
     | +2 | advance_ratio | μ = V cos α_s / ΩR | 1 |
     | +3 | weight_coefficient | C_W/σ = W / (ρ A (ΩR)² σ) | / 0.1 |
@@ -740,7 +740,7 @@ class RotorSLESEnv(gym.Env):
 
     Per step r = −w_stall·s − w_exceedance·E − w_pilot·P − w_actuation·A with
 
-    * s: ``stall_area_fraction`` over the step (rotor_env.loads, the simulator's one metric: retreating
+    * s: ``stall_area_fraction`` over the step (rotor_env.physics.loads, the simulator's one metric: retreating
       side, U_T > 0.1 ΩR, α > α_crit(M), area-weighted over the annulus; mean of the step's samples);
     * E = Σ_b max(0, |M_root,b|/M_allow − 1), |M_root,b| the peak over the step's samples;
     * P: the trim residual of the last completed revolution, Σ_i |r_i|/s_i over the pilot's four targets,
@@ -763,7 +763,7 @@ class RotorSLESEnv(gym.Env):
     altitude from ``altitudes_m`` with the env's ``np_random``, and starts from the trimmed periodic
     state of the hinged rotor (locks open), interpolated linearly between the two neighbouring speeds of
     the trimmed-state grid (TRIM_GRID_SPEEDS_KMH, 10 km/h apart; shipped with the package or cached on
-    disk, rotor_env.trim.trimmed_state), with the pilot's sensitivity matrix from the sector-law trim.
+    disk, rotor_env.sim.trim.trimmed_state), with the pilot's sensitivity matrix from the sector-law trim.
     ``options`` may pin ``speed_kmh``, ``mass_kg``, ``altitude_m``.
 
     ## Episode End
@@ -789,8 +789,8 @@ class RotorSLESEnv(gym.Env):
       (2) the collective steps by ``pullup_collective_deg`` (1°) and the pilot's vertical-force target
       rises by what that step gives); 'gust' (a 1 − cos vertical gust of ``gust_speed_m_s`` (5 m/s, up)
       from revolution ``gust_start_rev`` (2) over ``gust_length_revs`` (1));
-    * ``pilot_gain`` (0.5, rotor_env.pilot.DEFAULT_GAIN; 0 holds the trimmed controls);
-    * ``render_mode`` (None | 'rgb_array': a disk map, rotor_env.render).
+    * ``pilot_gain`` (0.5, rotor_env.sim.pilot.DEFAULT_GAIN; 0 holds the trimmed controls);
+    * ``render_mode`` (None | 'rgb_array': a disk map, rotor_env.envs.render).
 
     ## Version History
 

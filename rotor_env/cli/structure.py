@@ -1,4 +1,4 @@
-"""The ``rotor-env modes`` and ``rotor-env fan`` subcommands (arguments are declared in rotor_env/cli.py).
+"""The ``rotor-env modes`` and ``rotor-env fan`` subcommands (arguments are declared in rotor_env/cli/__init__.py).
 
 ``modes`` prints the blade's natural frequencies (Hz and per rev) with the labels of seed 002 Tab. 2;
 ``--json`` prints the fixed form read by other tools::
@@ -20,8 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .config import ConfigError, Preset, load_preset
-from .structure import ModalResult, fan_crossings, solve_modes, southwell_sweep
+from ..config import ConfigError, Preset, load_preset
+from ..physics.structure import ModalResult, fan_crossings, solve_modes, southwell_sweep
 
 __all__ = ["run_modes", "run_fan", "modes_payload", "fan_payload", "TAB2_SET"]
 

@@ -18,7 +18,7 @@ elastic axis: the presets give no chordwise offsets). Radial (spanwise) flow is 
 yawed-flow independence principle); the lift of an element outboard of B·R is reduced by the Prandtl
 tip-loss factor F = (2/π) acos(exp(−N_b(1 − r/R)/(2λ))) (Johnson, Helicopter Theory, sec. 3.7).
 
-A swept tip (seed 000 sec. 5.3) is handled in the kernel (rotor_env.blade_dynamics.rotor_eval, simple sweep
+A swept tip (seed 000 sec. 5.3) is handled in the kernel (rotor_env.physics.kernel.rotor_eval, simple sweep
 theory: the section sees U_N = U_T cos Λ − U_R sin Λ; docs/simulator.md, "Swept tip").
 
 Switch for validation against linear theory (same kernel, issue item 9): ``lift_mode = 1`` is Johnson's
@@ -32,8 +32,8 @@ import math
 import numpy as np
 from numba import njit
 
+from ..config import ConfigError
 from .airfoils import PackedAirfoils, stall_onset
-from .config import ConfigError
 
 __all__ = ["element_edges", "element_loads", "prandtl_tip_loss", "tip_loss_exponent", "tip_loss_from_exponent",
            "FastTable", "make_fast_table", "lookup_fast", "atan2_fast", "wrap_pi", "linear_element_loads"]
@@ -143,8 +143,8 @@ class FastTable:
     """The packed airfoil tables re-laid for the hot loop (same bilinear surface, faster access).
 
     ``tab`` is (n_af, n_mach, n_alpha, 3) with c_l, c_d, c_m adjacent, on the uniform α grid of
-    :func:`rotor_env.airfoils.pack_airfoils` and a uniform Mach grid that contains every Mach node of the
-    tables, so the bilinear surface is the same as :func:`rotor_env.airfoils.lookup`'s (checked to
+    :func:`rotor_env.physics.airfoils.pack_airfoils` and a uniform Mach grid that contains every Mach node of the
+    tables, so the bilinear surface is the same as :func:`rotor_env.physics.airfoils.lookup`'s (checked to
     round-off in tests/test_simulator.py); both indices are found in O(1) and one lookup touches two
     cache lines instead of six. Mach is clamped to the grid as in airfoils.lookup.
     """

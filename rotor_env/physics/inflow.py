@@ -22,7 +22,7 @@ import math
 
 from numba import njit
 
-from .config import ConfigError
+from ..config import ConfigError
 
 __all__ = ["INFLOW_MODELS", "inflow_model_code", "drees_coefficients", "local_inflow", "inflow_rate",
            "glauert_uniform_inflow", "PITT_PETERS_M00"]

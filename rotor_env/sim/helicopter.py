@@ -15,8 +15,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .atmosphere import G0, isa
-from .config import Preset
+from ..config import Preset
+from ..physics.atmosphere import G0, isa
 
 # Mean-blade-element constants. Sources: Johnson, "Helicopter Theory" (1980) sec. 5.12 and Leishman,
 # "Principles of Helicopter Aerodynamics" (2006) ch. 5: induced-power factor κ ≈ 1.15, profile power

@@ -3,23 +3,23 @@
 Ritz basis (physics.md, "Blade structure"; seeds 001/002 eq. 1). The lock turns a hinged blade into a
 cantilevered one within a revolution, so hinged modes alone would converge slowly towards the locked
 blade. The flap basis therefore spans both ends: the lowest ``n_flap`` flap modes of the rotating-beam FE
-model (:mod:`rotor_env.structure`) at each stiffness in ``basis_stiffnesses`` (default C = 0 and
+model (:mod:`rotor_env.physics.structure`) at each stiffness in ``basis_stiffnesses`` (default C = 0 and
 C = C_max), stacked, mass-orthonormalised (near-dependent directions dropped) and rotated to the modes
 of the C = 0 blade, so that M_q = I and K_q = diag(ω_i²). The lock spring enters as the rank-one
 generalised stiffness C_b(t)·g·gᵀ, g_i = φ_i'(e) the root slope of basis vector i (seed 000 eq. 5,
 C_yy' = C f(ψ)). Lag and torsion use their lowest FE modes (the lag damper as c_d·h·hᵀ on the lag root
 slopes h). Flap, lag and torsion are coupled through the aerodynamics (α, U_P, U_T depend on all three).
 
-Per blade the state is (q, q̇, M_lock); the rotor adds the uniform inflow λ_0 (:mod:`rotor_env.inflow`):
+Per blade the state is (q, q̇, M_lock); the rotor adds the uniform inflow λ_0 (:mod:`rotor_env.physics.inflow`):
     q̈ = Q_aero(q, q̇, ψ) + Q_grav − K_q q − D_q q̇ + g·M_lock,
     spring:    M_lock = −C_b(t) (gᵀq − β_ref)        (algebraic; the state slot stays 0)
-    hydraulic: dM_lock/dt = −C_b(t) gᵀq̇ − (1 − C_b/C_max)⁺ M_lock/τ_bleed   (rotor_env.locks).
+    hydraulic: dM_lock/dt = −C_b(t) gᵀq̇ − (1 − C_b/C_max)⁺ M_lock/τ_bleed   (rotor_env.physics.locks).
 Not modelled (stated in docs/simulator.md): flap-lag Coriolis coupling, pitch-rate aerodynamics,
 dynamic stall, chordwise offsets (none in the presets), the in-plane gravity component.
 
 :func:`rotor_rhs` is the pure right-hand side ``dy = f(y, t, C_b, P)`` on flat float64 arrays; ``P`` is the
-tuple of packed parameter arrays built once by :class:`rotor_env.simulator.Simulator`; the independent
-NumPy implementation (rotor_env.reference_numpy) reads the same ``P``. Layout of ``P`` (n_el elements,
+tuple of packed parameter arrays built once by :class:`rotor_env.sim.simulator.Simulator`; the independent
+NumPy implementation (rotor_env.physics.reference_numpy) reads the same ``P``. Layout of ``P`` (n_el elements,
 n_f/n_l/n_t basis vectors; every flight-condition quantity is in P[0], so rotors of one preset share the
 rest):
 
@@ -45,8 +45,8 @@ import numpy as np
 import scipy.linalg
 from numba import njit
 
+from ..config import ConfigError
 from .aero import atan2_fast, linear_element_loads, lookup_fast, tip_loss_exponent, tip_loss_from_exponent
-from .config import ConfigError
 from .inflow import drees_coefficients, inflow_rate
 from .loads import BL, EL, ROT, stall_flags
 from .locks import actuator_step, sector_law_stiffness
@@ -113,7 +113,7 @@ def build_basis(model: FEModel, n_flap: int = 4, n_lag: int = 2, n_torsion: int 
     """Ritz basis from the FE model: hinged flap modes plus locked-blade modes, lag, torsion.
 
     Args:
-        model: the blade's FE model (``rotor_env.structure.build_fe_model``).
+        model: the blade's FE model (``rotor_env.physics.structure.build_fe_model``).
         n_flap: flap modes of the free-hinge blade (C = 0), >= 1.
         n_lag, n_torsion: lag and torsion modes (>= 0).
         basis_stiffnesses: lock stiffnesses C (N·m/rad, >= 0) whose flap modes span the basis; the lowest
@@ -222,7 +222,7 @@ class S:
     THETA1C = 8        # lateral cyclic (cos ψ), rad
     THETA1S = 9        # longitudinal cyclic (sin ψ), rad
     N_BLADES = 10
-    INFLOW = 11        # inflow model code (rotor_env.inflow)
+    INFLOW = 11        # inflow model code (rotor_env.physics.inflow)
     LOCK = 12          # 0 spring, 1 hydraulic
     BETA_REF = 13      # spring reference angle, rad
     C_MAX = 14         # lock C_max, N·m/rad (hydraulic bleed law)
@@ -253,7 +253,7 @@ E_SWEEP_COS, E_SWEEP_SIN, E_AC_AFT = 6, 7, 8
 E_N = 9
 
 LAW_HOLD = 0       # stiffness command held (array per blade)
-LAW_SECTOR = 1     # the half-disk sector law (rotor_env.locks.sector_law_stiffness)
+LAW_SECTOR = 1     # the half-disk sector law (rotor_env.physics.locks.sector_law_stiffness)
 
 
 # numba reads module-level integer constants at compile time (class attributes it cannot): the same
@@ -864,7 +864,7 @@ def _check_state(y, P):
 def rk4_stages(y, yt, t, dt, k1, k2, k3, k4, cbm, cb1, P, d_el, d_bl, d_rot, work):
     """Stages 2-4 of one classical RK4 step from ``y`` at ``t`` whose first stage ``k1`` is given; writes
     the new state into ``yt``. The lock stiffness is ``cbm`` at mid-step and ``cb1`` at the end (the
-    actuator's exact path). Shared by :func:`rk4_advance` and the env's kernel (rotor_env.env_kernel), which
+    actuator's exact path). Shared by :func:`rk4_advance` and the env's kernel (rotor_env.envs.kernel), which
     caches ``k1`` from the previous step's recorded evaluation."""
     n = y.shape[0]
     for m in range(n):

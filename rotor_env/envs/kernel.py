@@ -1,11 +1,12 @@
-"""Lean, batched advance of many rotors for the Gymnasium environment (rotor_env.env, rotor_env.vector_env).
+"""Lean, batched advance of many rotors for the Gymnasium environment (rotor_env.envs.rotor_sles,
+rotor_env.envs.vector_env).
 
 One environment step advances a rotor by the control interval (``n_sub`` RK4 steps of the simulator's
 Δψ) with the per-blade stiffness command held, records only what the observation and the reward need,
 and writes the observation row. It calls the simulator's own jitted building blocks
-(:func:`rotor_env.blade_dynamics.rotor_eval`, the RHS; :func:`rotor_env.locks.actuator_step`, the lock
-actuator; the divergence check of :mod:`rotor_env.blade_dynamics`) and integrates them with the same
-classical RK4 step as :func:`rotor_env.blade_dynamics.rk4_advance`; nothing of the physics is copied.
+(:func:`rotor_env.physics.kernel.rotor_eval`, the RHS; :func:`rotor_env.physics.locks.actuator_step`, the lock
+actuator; the divergence check of :mod:`rotor_env.physics.kernel`) and integrates them with the same
+classical RK4 step as :func:`rotor_env.physics.kernel.rk4_advance`; nothing of the physics is copied.
 
 What differs from ``rk4_advance`` is bookkeeping only: the first RK4 stage of a step is the RHS at the
 step's start, which is exactly the recorded evaluation made at the end of the previous step (same state,
@@ -16,7 +17,7 @@ cached stage is refreshed by :func:`prime_batch`.
 
 Samples "over the step" (the reward's stall area and peak root moment) are the outputs at the START of
 each RK4 step in the interval, the same samples the simulator's revolution means use
-(rotor_env.simulator.SimResult), so the mean of a revolution's env-step stall terms equals the
+(rotor_env.sim.simulator.SimResult), so the mean of a revolution's env-step stall terms equals the
 simulator's revolution-mean ``stall_area_fraction``.
 
 Array layout (batch index first, every array C-contiguous float64 unless named):
@@ -36,15 +37,15 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from .blade_dynamics import S, _check_state, rk4_stages, rotor_eval, stall_angles_fast
-from .loads import BL, EL, ROT
-from .locks import actuator_step
+from ..physics.kernel import S, _check_state, rk4_stages, rotor_eval, stall_angles_fast
+from ..physics.loads import BL, EL, ROT
+from ..physics.locks import actuator_step
 
 __all__ = ["ACC_STALL", "ACC_STALL_TOTAL", "ACC_STALL_NEG", "ACC_REVERSE", "ACC_PEAK0", "acc_size",
            "OBS_PER_BLADE", "OBS_HUB", "OP_N", "split_params", "advance_batch", "advance_serial", "prime_batch"]
 
 # columns of ACC (per env): means over the step's samples, then per-blade peak |M_root|/M_allow
-ACC_STALL = 0          # retreating-side stall area fraction (the reward's; rotor_env.loads)
+ACC_STALL = 0          # retreating-side stall area fraction (the reward's; rotor_env.physics.loads)
 ACC_STALL_TOTAL = 1    # positive stall at every azimuth
 ACC_STALL_NEG = 2      # negative stall
 ACC_REVERSE = 3        # reverse flow
@@ -55,7 +56,7 @@ def acc_size(n_blades: int) -> int:
     return ACC_PEAK0 + n_blades
 
 
-# per-blade observation entries written by the kernel (the layout table is rotor_env.env's docstring)
+# per-blade observation entries written by the kernel (the layout table is rotor_env.envs.rotor_sles's docstring)
 OBS_PER_BLADE = 9
 # rotor entries written by the kernel right after the blade block: hub roll, hub pitch
 OBS_HUB = 2
@@ -78,7 +79,7 @@ def split_params(P: tuple) -> tuple[tuple, int, int]:
     gravity force, g cos α_s); everything else depends on the preset and the discretisation only.
     """
     if len(P) != 23:
-        raise ValueError(f"unexpected packed-parameter layout: {len(P)} entries (rotor_env.simulator changed?)")
+        raise ValueError(f"unexpected packed-parameter layout: {len(P)} entries (rotor_env.sim.simulator changed?)")
     return tuple(P[1:9]) + tuple(P[10:]), 0, 9
 
 
@@ -258,7 +259,7 @@ def prime_batch(mask, Y, T0, NSUB, dt, ACT, SC, QG, PS, KB, CBW, WORK, ELB, BLB,
         _observe_one(Y[i], P, ACT[i], ELB[i], BLB[i], ROTB[i], OP, OBS[i])
 
 
-# numba reads module-level integer constants at compile time (as rotor_env.blade_dynamics does)
+# numba reads module-level integer constants at compile time (as rotor_env.physics.kernel does)
 BL_BETA = BL.BETA
 BL_M_ROOT = BL.M_ROOT
 BL_PSI = BL.PSI

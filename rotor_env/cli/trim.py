@@ -1,5 +1,5 @@
 """``rotor-env trim``: trim one flight condition under a lock law and print controls, residuals and the
-sensitivity matrix (argparse block in rotor_env.cli). Uses the trim cache (rotor_env.trim.trimmed_state):
+sensitivity matrix (argparse block in rotor_env.cli). Uses the trim cache (rotor_env.sim.trim.trimmed_state):
 a case already trimmed, or shipped in the package grid, is read, not solved again (``from_cache``).
 
 Exit status: 0 trimmed, 4 trim not converged (the JSON still says why: ``trim_converged`` false and
@@ -12,14 +12,14 @@ import argparse
 import json
 import math
 
-from .config import ConfigError, load_preset
-from .trim import trimmed_state
+from ..config import ConfigError, load_preset
+from ..sim.trim import trimmed_state
 
 __all__ = ["run_trim", "trim_from_args"]
 
 
 def trim_from_args(args: argparse.Namespace):
-    """The :class:`rotor_env.trim.TrimResult` for ``args.preset``, ``args.speed_kmh``, ``args.law``,
+    """The :class:`rotor_env.sim.trim.TrimResult` for ``args.preset``, ``args.speed_kmh``, ``args.law``,
     ``args.lock_model`` and ``args.stiffness`` (cached or solved). For ``rotor-env simulate`` too."""
     preset = load_preset(args.preset)
     v = float(args.speed_kmh)

@@ -5,7 +5,7 @@ over the LAST revolution of the run:
 
 * ``max_alpha_deg`` {"0.91", "0.98"}: largest α at those r/R on the retreating half (180° < ψ < 360°), any blade;
 * ``stall_margin_min_deg`` {"0.91", "0.98"}: smallest α_crit(M) − α there (negative: stalled);
-* ``stall_area_fraction`` (rotor_env.loads, the ONE metric) and beside it ``stall_area_fraction_total``,
+* ``stall_area_fraction`` (rotor_env.physics.loads, the ONE metric) and beside it ``stall_area_fraction_total``,
   ``negative_stall_area_fraction``, ``reverse_flow_area_fraction``: revolution means;
 * ``flap_peak_to_peak_deg``: largest peak-to-peak of the hinge flap angle over the blades;
 * ``root_moment_peak_Nm``, ``moment_054_peak_Nm``, ``hinge_moment_peak_Nm``: largest |value| over blades;
@@ -13,8 +13,8 @@ over the LAST revolution of the run:
 * ``thrust_N``, ``power_kW``: revolution means; ``controls`` in degrees (collective at 0.75R);
 * ``tip_sweep_deg`` (0 for a straight blade) and ``swept_from_r_over_R`` (null when straight): the swept tip
   the aerodynamics used (docs/simulator.md, "Swept tip");
-* ``periodicity`` (rotor_env.simulator.SimResult.periodicity) and ``periodic`` (< 0.02);
-* ``trim_converged`` and ``trim_residuals`` from the coupled trim (rotor_env.trim) when the run is trimmed
+* ``periodicity`` (rotor_env.sim.simulator.SimResult.periodicity) and ``periodic`` (< 0.02);
+* ``trim_converged`` and ``trim_residuals`` from the coupled trim (rotor_env.sim.trim) when the run is trimmed
   (the default); false and null for an untrimmed run (control flags or --no-trim); ``converged`` = periodic and
   trimmed.
 """
@@ -29,9 +29,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .config import ConfigError, load_preset
-from .loads import BL, EL, ROT
-from .simulator import PERIODIC_TOL, FlightCondition, SimResult, SimulationDiverged, Simulator
+from ..config import ConfigError, load_preset
+from ..physics.loads import BL, EL, ROT
+from ..sim.simulator import PERIODIC_TOL, FlightCondition, SimResult, SimulationDiverged, Simulator
 
 __all__ = ["run_simulate", "summarize", "write_plots", "STATIONS"]
 
@@ -107,7 +107,7 @@ def write_plots(runs: list[tuple[str, SimResult, Simulator]], folder: str | Path
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .io_utils import atomic_write_bytes
+    from ..io_utils import atomic_write_bytes
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     written = []
@@ -215,8 +215,8 @@ def run_simulate(args: argparse.Namespace) -> int:
     tr = None
     try:
         if do_trim:
-            from .trim import simulate_trimmed
-            from .trim_cli import trim_from_args
+            from ..sim.trim import simulate_trimmed
+            from .trim import trim_from_args
 
             preset, tr = trim_from_args(args)
             sim, res = simulate_trimmed(preset, tr, n_revs=args.revs, dpsi_deg=args.dpsi_deg,

@@ -2,18 +2,18 @@
 
 Every lock schedule, learned ones included, is flown by this pilot, so no policy can win by unloading the
 rotor (physics.md, "Trim"). Once per revolution it averages the hub loads of the revolution just flown,
-turns them into the trim residuals r_k (rotor_env.trim.wind_axis_loads: vertical and propulsive force in
+turns them into the trim residuals r_k (rotor_env.sim.trim.wind_axis_loads: vertical and propulsive force in
 wind axes, hub roll and pitch moments) and moves the controls x = (θ_0.75, θ_1c, θ_1s, α_s) by
 
     x_{k+1} = x_k − clip(g · J⁻¹ · r_k, ±Δx_max)                       (integral action only)
 
-with J the sensitivity matrix of a trimmed rotor (rotor_env.trim.TrimResult.jacobian).
+with J the sensitivity matrix of a trimmed rotor (rotor_env.sim.trim.TrimResult.jacobian).
 
 Gains (measured, docs/trim.md; tests/test_pilot.py):
 
 * ``gain`` g = 0.5 (:data:`DEFAULT_GAIN`). With a perfect J the quasi-static loop error contracts by
   (1 − g) per revolution: g = 1 would be dead-beat, but the measured revolution lags the control change
-  (the flap and inflow transients take about a revolution, rotor_env.trim), and when the rotor's true
+  (the flap and inflow transients take about a revolution, rotor_env.sim.trim), and when the rotor's true
   sensitivity S differs from J the error map is I − g·S·J⁻¹, stable while every eigenvalue of S·J⁻¹
   lies inside (0, 2/g). A rigid-blade prototype found locks stiffer than 2e6 N·m/rad double S, which
   leaves g = 1 on the stability edge; g = 0.5 keeps a margin for a factor of up to 4 (and the lag).
@@ -27,7 +27,7 @@ Gains (measured, docs/trim.md; tests/test_pilot.py):
 The shaft pitch α_s is the fourth control: it stands for the fuselage attitude, which settles
 quasi-statically in a real helicopter as the pilot holds the force balance.
 
-The pilot changes the controls of the running simulator in place (rotor_env.trim.set_controls).
+The pilot changes the controls of the running simulator in place (rotor_env.sim.trim.set_controls).
 """
 
 from __future__ import annotations
@@ -37,9 +37,9 @@ from collections.abc import Callable
 
 import numpy as np
 
-from .config import ConfigError
-from .loads import ROT
-from .locks import sector_law_params, sector_law_stiffness
+from ..config import ConfigError
+from ..physics.loads import ROT
+from ..physics.locks import sector_law_params, sector_law_stiffness
 from .simulator import SimResult, Simulator
 from .trim import (
     CONTROL_LIMIT_RAD,
@@ -71,7 +71,7 @@ def control_update(x: np.ndarray, residual: np.ndarray, jinv: np.ndarray, gain: 
                    max_step_rad: float) -> tuple[np.ndarray, np.ndarray]:
     """One per-revolution pilot update: dx = clip(−gain·J⁻¹·r, ±max_step_rad), x_new = x + dx kept within
     the control box ±CONTROL_LIMIT_RAD. Returns (x_new, dx). Used by :class:`Pilot` and by the
-    environment's batched rotors (rotor_env.env)."""
+    environment's batched rotors (rotor_env.envs.rotor_sles)."""
     dx = np.clip(-gain * (jinv @ residual), -max_step_rad, max_step_rad)
     return np.clip(x + dx, -CONTROL_LIMIT_RAD, CONTROL_LIMIT_RAD), dx
 
@@ -81,18 +81,18 @@ class Pilot:
 
     Args:
         sim: the simulator (its controls are changed in place).
-        targets: the four targets (rotor_env.trim.trim_targets); :meth:`set_targets` changes them.
+        targets: the four targets (rotor_env.sim.trim.trim_targets); :meth:`set_targets` changes them.
         jacobian: (4, 4) sensitivity ∂(vertical N, propulsive N, roll N·m, pitch N·m)/∂(θ_0.75, θ_1c, θ_1s,
             α_s) per rad, e.g. ``TrimResult.jacobian``.
         gain: integral gain g in (0, 1.5].
         max_step_rad: largest change of any control per revolution, rad (> 0).
-        tolerances: for :attr:`within_tolerance` (default rotor_env.trim.default_tolerances).
+        tolerances: for :attr:`within_tolerance` (default rotor_env.sim.trim.default_tolerances).
     """
 
     def __init__(self, sim: Simulator, targets: TrimTargets, jacobian: np.ndarray, *, gain: float = DEFAULT_GAIN,
                  max_step_rad: float = DEFAULT_MAX_STEP_RAD, tolerances: TrimTolerances | None = None) -> None:
         if not isinstance(sim, Simulator):
-            raise ConfigError(f"sim must be a rotor_env.simulator.Simulator, got {type(sim).__name__}")
+            raise ConfigError(f"sim must be a rotor_env.sim.simulator.Simulator, got {type(sim).__name__}")
         if not (isinstance(gain, (int, float)) and math.isfinite(gain) and 0.0 < gain <= 1.5):
             raise ConfigError(f"gain = {gain!r} is out of range: a finite number in (0, 1.5]")
         if not (isinstance(max_step_rad, (int, float)) and math.isfinite(max_step_rad) and max_step_rad > 0.0):
@@ -188,7 +188,7 @@ class Pilot:
 
 def sector_command(sim: Simulator, t_on_s: float, c_max_Nm_per_rad: float | None = None) -> Callable[[Simulator],
                                                                                                       np.ndarray]:
-    """The half-disk sector law of rotor_env.locks as a per-step command for :meth:`Pilot.fly`, switched on
+    """The half-disk sector law of rotor_env.physics.locks as a per-step command for :meth:`Pilot.fly`, switched on
     at time ``t_on_s`` with the preset's fade-in (seed 000 unit 30). The command of a step is the law at
     the step's end, as the simulator's own LAW_SECTOR kernel does."""
     c, s, e, w, fade = sector_law_params(sim.preset, c_max_Nm_per_rad, sim.omega)

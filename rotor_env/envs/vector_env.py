@@ -1,4 +1,4 @@
-"""Natively batched ``RotorSLES-v0``: one jitted call advances every rotor (rotor_env.env_kernel).
+"""Natively batched ``RotorSLES-v0``: one jitted call advances every rotor (rotor_env.envs.kernel).
 
 * :class:`RotorSLESVectorEnv`: a ``gymnasium.vector.VectorEnv`` (``gymnasium.make_vec("RotorSLES-v0",
   num_envs=N)`` uses it: the registered ``vector_entry_point``). Autoreset mode ``NEXT_STEP`` by default
@@ -6,7 +6,7 @@
 * :class:`RotorSLESSB3VecEnv`: a stable-baselines3 ``VecEnv`` (SB3's conventions: same-step reset,
   ``infos[i]["terminal_observation"]`` and ``infos[i]["TimeLimit.truncated"]``, float32 rewards).
 
-Both give the same trajectories as N single :class:`rotor_env.env.RotorSLESEnv` with seeds seed, seed + 1,
+Both give the same trajectories as N single :class:`rotor_env.envs.rotor_sles.RotorSLESEnv` with seeds seed, seed + 1,
 … (Gymnasium's and SB3's convention): each rotor draws its conditions from its own generator and the
 batch kernel runs the same compiled code per rotor whatever the batch size (tests/test_env_vector.py).
 """
@@ -22,9 +22,9 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from . import env_kernel as K
-from .config import ConfigError
-from .env import OBS_BOUND, OBS_ROTOR_NAMES, EnvConfig, RotorBatch, validate_action
+from ..config import ConfigError
+from . import kernel as K
+from .rotor_sles import OBS_BOUND, OBS_ROTOR_NAMES, EnvConfig, RotorBatch, validate_action
 
 __all__ = ["RotorSLESVectorEnv", "RotorSLESSB3VecEnv", "make_sb3_vec_env"]
 
@@ -74,7 +74,7 @@ class _BatchCore:
 
 
 class RotorSLESVectorEnv(_BatchCore, VectorEnv):
-    """``num_envs`` rotors of ``RotorSLES-v0`` advanced together (see :class:`rotor_env.env.RotorSLESEnv`
+    """``num_envs`` rotors of ``RotorSLES-v0`` advanced together (see :class:`rotor_env.envs.rotor_sles.RotorSLESEnv`
     for spaces, reward, start and end; every keyword argument is the single env's).
 
     Args:

@@ -1,11 +1,11 @@
 """The rotor simulator: built once from a preset, a flight condition and a discretisation; advanced by
-jitted RK4 kernels (rotor_env.blade_dynamics) on flat arrays.
+jitted RK4 kernels (rotor_env.physics.kernel) on flat arrays.
 
     sim = Simulator(load_preset("mi8_v1"), FlightCondition.level(preset, speed_m_s=330 / 3.6))
     res = sim.run("sector", n_revs=20)          # SimResult: arrays per step, blade and element
     out = sim.step(np.full(5, 1e6), n_steps=2)  # what the environment calls: per-blade stiffness command
 
-Conventions (physics.md and rotor_env.loads): ψ from the downstream blade in the direction of
+Conventions (physics.md and rotor_env.physics.loads): ψ from the downstream blade in the direction of
 rotation; controls θ = θ_0.75 + θ_tw(r) − θ_tw(0.75R) + θ_1c cos ψ + θ_1s sin ψ (collective stated at
 0.75R); shaft pitch α_s positive nose-up (forward flight has α_s < 0). SI inside.
 """
@@ -18,10 +18,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .aero import element_edges, make_fast_table
-from .airfoils import load_airfoil, pack_airfoils
-from .atmosphere import G0, isa
-from .blade_dynamics import (
+from ..config import ConfigError, Preset, check_number
+from ..physics.aero import element_edges, make_fast_table
+from ..physics.airfoils import load_airfoil, pack_airfoils
+from ..physics.atmosphere import G0, isa
+from ..physics.inflow import glauert_uniform_inflow, inflow_model_code
+from ..physics.kernel import (
     CRIT_DMACH,
     E_AC_AFT,
     E_AF,
@@ -44,11 +46,9 @@ from .blade_dynamics import (
     rotor_eval,
     state_size,
 )
-from .config import ConfigError, Preset, check_number
-from .inflow import glauert_uniform_inflow, inflow_model_code
-from .loads import BL, EL, ROT, periodicity
-from .locks import lock_model_code, sector_law_params
-from .structure import build_fe_model, interpolation_matrix
+from ..physics.loads import BL, EL, ROT, periodicity
+from ..physics.locks import lock_model_code, sector_law_params
+from ..physics.structure import build_fe_model, interpolation_matrix
 
 __all__ = ["FlightCondition", "Simulator", "pack_flight", "CONTROL_NAMES", "SimResult", "SimulationDiverged",
            "first_guess_controls", "LAWS", "DEFAULT_DPSI_DEG", "DEFAULT_N_ELEMENTS", "DEFAULT_MODES"]
@@ -75,12 +75,12 @@ def _finite(name: str, v: float, lo: float, hi: float) -> float:
 
 def pack_flight(sc: np.ndarray, speed_m_s: float, density_kg_m3: float, speed_of_sound_m_s: float,
                 controls: Sequence[float], gravity: bool, gust_up_m_s: float = 0.0) -> None:
-    """Write the flight-dependent entries of a rotor's packed scalars ``sc`` (rotor_env.blade_dynamics.S,
+    """Write the flight-dependent entries of a rotor's packed scalars ``sc`` (rotor_env.physics.kernel.S,
     with S.OMEGA and S.RADIUS already set): density, speed of sound, the controls (θ_0.75, θ_1c, θ_1s, α_s
     in rad), the in-plane speed and advance ratios, and the normal gravity g cos α_s (0 without gravity).
     ``gust_up_m_s`` adds an upward gust to the through-flow μ_z (the environment's gust scenario). The one
     place this packing is done: the simulator's constructor, :meth:`Simulator.set_controls` (trim, pilot)
-    and the environment's batched rotors (rotor_env.env) all call it."""
+    and the environment's batched rotors (rotor_env.envs.rotor_sles) all call it."""
     th75, th1c, th1s, a_s = (float(c) for c in controls)
     tip = sc[S.OMEGA] * sc[S.RADIUS]
     sc[S.RHO], sc[S.A_SOUND] = density_kg_m3, speed_of_sound_m_s
@@ -153,7 +153,7 @@ def lock_number(preset: Preset, density_kg_m3: float, lift_slope: float = 5.73) 
 
 def first_guess_controls(preset: Preset, speed_m_s: float) -> dict[str, float]:
     """First-guess controls (rad): shaft pitch and collective from the simplified helicopter
-    (rotor_env.helicopter), cyclics from rigid-blade flapping (Johnson ch. 5, ν_β = 1, uniform inflow)
+    (rotor_env.sim.helicopter), cyclics from rigid-blade flapping (Johnson ch. 5, ν_β = 1, uniform inflow)
     chosen so the tip-path plane stays normal to the shaft (β_1c = β_1s = 0). Not a trim: the trim
     issue adjusts them; ``trim_converged`` is false until then.
     """
@@ -184,8 +184,8 @@ class SimResult:
 
     Attributes:
         t: (n,) time, s; psi: (n,) azimuth of blade 0, rad (unwrapped).
-        blade: (n, n_blades, BL.N) per-blade channels (rotor_env.loads.BL).
-        rotor: (n, ROT.N) rotor channels (rotor_env.loads.ROT).
+        blade: (n, n_blades, BL.N) per-blade channels (rotor_env.physics.loads.BL).
+        rotor: (n, ROT.N) rotor channels (rotor_env.physics.loads.ROT).
         element: (n, n_blades, n_el, EL.N) per-element channels (α, margin, Mach, U_T/ΩR, flags).
         r_el_m: (n_el,) element mid radii, m.
         radius_m, steps_per_rev, lock_model, lock_reference, beta_ref_rad: context.
@@ -239,7 +239,7 @@ class Simulator:
             of the stiffest basis mode.
         n_elements: blade elements from the root cut-out to the tip (cosine spacing, denser at the tip).
         modes: (hinged flap, lag, torsion) mode counts; ``n_lock`` locked-blade flap modes are added per
-            nonzero basis stiffness (rotor_env.blade_dynamics.build_basis).
+            nonzero basis stiffness (rotor_env.physics.kernel.build_basis).
         lock_model: 'spring' or 'hydraulic' (default: the preset's).
         lock_reference: 'hub_plane' or 'precone' (spring model; default: the preset's).
         c_max_Nm_per_rad: the C_max of the sector and rigid laws and of the basis (default: the preset's).
@@ -536,7 +536,7 @@ class Simulator:
         """Run ``n_revs`` revolutions under a fixed lock law from the current state.
 
         law: 'hinged' (C = 0), 'rigid' (C held at ``stiffness_Nm_per_rad``, default C_max) or 'sector' (the
-        half-disk sector law of rotor_env.locks with the preset's edges, ramps and fade-in starting now,
+        half-disk sector law of rotor_env.physics.locks with the preset's edges, ramps and fade-in starting now,
         level ``stiffness_Nm_per_rad`` or C_max). The sector law's switch-on speed is the pilot's
         decision: below it the law commands 0 (``extra['sector_active']`` says which).
         """

@@ -6,14 +6,14 @@ SLES works only through trim: the lock's hub roll moment lets the cyclic offload
 Unknowns x = (θ_0.75, θ_1c, θ_1s, α_s): collective at 0.75 R, lateral and longitudinal cyclic (the
 simulator's θ = θ_0.75 + θ_1c cos ψ + θ_1s sin ψ) and shaft pitch (positive nose-up, forward flight α_s < 0).
 
-Targets (wind/earth axes, from the simplified helicopter, :func:`rotor_env.helicopter.level_flight`):
+Targets (wind/earth axes, from the simplified helicopter, :func:`rotor_env.sim.helicopter.level_flight`):
 
 * vertical force = weight − wing lift,
 * propulsive force = fuselage drag − propeller thrust,
 * hub roll and pitch moments = the values the centre of gravity sets (:func:`trim_targets`; zero when the
   c.g. lies on the shaft, the default).
 
-Hub loads are the revolution means of the simulator's shaft-axis loads (rotor_env.loads: x aft, y to the
+Hub loads are the revolution means of the simulator's shaft-axis loads (rotor_env.physics.loads: x aft, y to the
 advancing side, z up the shaft; H positive aft), turned into wind axes with the shaft pitch
 (:func:`wind_axis_loads`). The roll and pitch moments stay about the hub's shaft axes: they are what the
 hub transmits (seed 000 fig. 15 plots the roll moment per blade in those axes); the shaft torque that a
@@ -33,7 +33,7 @@ A failed trim is never a silent result: ``trim_converged`` is False with a ``mes
 ``raise_on_failure=True`` raises :class:`TrimError`.
 
 The cache (item 5): :func:`trimmed_state` returns a stored :class:`TrimResult` for the same inputs
-(rotor_env.cache: the user folder, then the grid shipped in ``rotor_env/data/trim_cache``) or trims and
+(rotor_env.sim.trim_cache: the user folder, then the grid shipped in ``rotor_env/data/trim_cache``) or trims and
 stores one. :data:`SOLVE_COUNT` counts the trims this process has actually solved, so a test can prove a
 fresh process resets from the cache without trimming.
 """
@@ -49,11 +49,11 @@ from typing import Any
 import numpy as np
 import scipy.optimize
 
-from . import cache
-from .atmosphere import G0, isa
-from .config import ConfigError, Preset
+from ..config import ConfigError, Preset
+from ..physics.atmosphere import G0, isa
+from ..physics.loads import ROT
+from . import trim_cache as cache
 from .helicopter import level_flight
-from .loads import ROT
 from .simulator import (
     CONTROL_NAMES,
     DEFAULT_DPSI_DEG,
@@ -195,7 +195,7 @@ def blade_weight_N(sim: Simulator) -> float:
 def wind_axis_loads(rotor_mean: np.ndarray, shaft_pitch_rad: float, blade_weight: float) -> np.ndarray:
     """(vertical N, propulsive N, roll N·m, pitch N·m, side N) from revolution-mean shaft-axis hub loads.
 
-    ``rotor_mean`` is a (ROT.N,) row of rotor_env.loads.ROT channels. ROT.FZ is net of the blades'
+    ``rotor_mean`` is a (ROT.N,) row of rotor_env.physics.loads.ROT channels. ROT.FZ is net of the blades'
     weight along the shaft (and the simulator has no in-plane gravity), so the blades' weight is added
     back along the shaft: the aerodynamic and inertial force A_z = FZ + W_b cos α_s. The shaft z axis in
     wind axes (x aft, z up) is (sin α_s, cos α_s) and the shaft x axis (cos α_s, −sin α_s), hence
@@ -313,7 +313,7 @@ class TrimResult:
             "from_cache": bool(self.from_cache),
         }
 
-    # --- cache round trip (plain arrays only: rotor_env.cache stores npz without pickle)
+    # --- cache round trip (plain arrays only: rotor_env.sim.trim_cache stores npz without pickle)
     def to_arrays(self) -> dict[str, np.ndarray]:
         return {
             "controls": self.control_vector, "residuals": self.residual_vector,
@@ -350,7 +350,7 @@ class TrimResult:
 
 def _trim_preset(preset: Preset) -> Preset:
     """The preset the trim simulates: the sector law without its fade-in (the trim wants the law fully on;
-    the fade-in, seed 000 unit 30, is the pilot loop's transition, rotor_env.pilot)."""
+    the fade-in, seed 000 unit 30, is the pilot loop's transition, rotor_env.sim.pilot)."""
     if preset.sector_law.fade_in_revs == 0.0:
         return preset
     return preset.replace(sector_law=dataclasses.replace(preset.sector_law, fade_in_revs=0.0))
@@ -423,7 +423,7 @@ def trim(preset: Preset, speed_m_s: float, law: str = "hinged", *, lock_model: s
         dpsi_deg, n_elements: the simulator's discretisation.
         revs_per_eval: revolutions per residual evaluation (>= 2), averaged over the last.
         tolerances: default :func:`default_tolerances`.
-        x0: first guess (θ_0.75, θ_1c, θ_1s, α_s) rad (default rotor_env.simulator.first_guess_controls).
+        x0: first guess (θ_0.75, θ_1c, θ_1s, α_s) rad (default rotor_env.sim.simulator.first_guess_controls).
         state0: warm-start state (Simulator.state of the same configuration), e.g. a neighbouring trim.
         raise_on_failure: raise :class:`TrimError` instead of returning ``trim_converged = False``.
         max_polish: solve passes, each from the periodic state of the previous one.
@@ -596,7 +596,7 @@ def _solve(preset: Preset, speed_m_s: float, law: str, *, lock_model: str | None
 def trim_cache_key(preset: Preset, speed_m_s: float, law: str, lock_model: str | None = None,
                    stiffness_Nm_per_rad: float | None = None, dpsi_deg: float = DEFAULT_DPSI_DEG,
                    n_elements: int = DEFAULT_N_ELEMENTS, revs_per_eval: int = REVS_PER_EVAL) -> str:
-    """Content hash of everything a trimmed state depends on (rotor_env.cache.cache_key)."""
+    """Content hash of everything a trimmed state depends on (rotor_env.sim.trim_cache.cache_key)."""
     model = preset.lock.model if lock_model is None else lock_model
     return cache.cache_key(kind="trim", trim_version=TRIM_VERSION, preset=preset, speed_m_s=float(speed_m_s),
                            law=law, lock_model=model, stiffness_Nm_per_rad=_resolve_stiffness(

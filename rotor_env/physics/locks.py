@@ -11,7 +11,7 @@ sector edges) and 30 (smooth transition of the rotor into the SLES mode) appear 
   implementation; agents wrap it, never re-implement it. It is a numba function, callable from Python too.
 * :func:`actuator_step`: the commanded stiffness reaches the blade through a rate limit (unit 29) and a
   first-order lag (valve and hydraulics), advanced exactly over one time step.
-* the lock models (applied inside the blade right-hand side, :mod:`rotor_env.blade_dynamics`):
+* the lock models (applied inside the blade right-hand side, :mod:`rotor_env.physics.kernel`):
 
   - ``spring`` (seed 000 eq. 5): root moment on the blade M = −C_b(t)·(β − β_ref), β_ref the hub plane
     (0) or the precone (``lock.reference``);
@@ -30,7 +30,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .config import ConfigError, Preset
+from ..config import ConfigError, Preset
 
 __all__ = [
     "LOCK_MODELS",

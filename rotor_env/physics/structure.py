@@ -37,7 +37,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg
 
-from .config import ConfigError, Preset, check_number
+from ..config import ConfigError, Preset, check_number
 
 __all__ = [
     "FEModel",

@@ -47,7 +47,7 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
-from .config import ConfigError, _data_dir, known_airfoils
+from ..config import ConfigError, _data_dir, known_airfoils
 
 __all__ = [
     "AirfoilTable",

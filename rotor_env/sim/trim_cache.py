@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from .io_utils import atomic_write_bytes
+from ..io_utils import atomic_write_bytes
 
 # Bump whenever a change of the physics or the numerics changes a trimmed state for the same inputs.
 MODEL_VERSION = 2
