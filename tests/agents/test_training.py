@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 TINY = ["--set", "train.n_envs=2", "--set", "ppo.n_steps=64", "--set", "ppo.batch_size=64",
         "--set", "ppo.n_epochs=2", "--set", "train.checkpoint_freq=128", "--set", "train.eval_freq=256",
         "--set", "train.eval_episodes=1", "--set", "env.episode_revs=2", "--set", "train.eval_speed_range_kmh=[330.0, 330.0]",

@@ -35,7 +35,7 @@ from rotor_env.physics.airfoils import (
     write_airfoil,
 )
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 LB_MACH = (0.3, 0.4, 0.5, 0.6, 0.7)
 LB_ALPHA1_DEG = (15.25, 12.5, 10.5, 8.5, 5.6)
 NAMES = ("naca0012", "naca23012")
