@@ -4,8 +4,9 @@
 
 Case: mi8_v1 at 330 km/h, the half-disk sector law, the default (convergence-tested) discretisation.
 The jitted figure is Simulator.run with every output recorded (what the environment and the CLI use);
-the NumPy figure is classical RK4 over rotor_env.physics.reference_numpy.rotor_rhs_numpy on the same packed
-parameters. Compilation is excluded (one warm-up run first); each figure is the best of three timed runs.
+the NumPy figure is classical RK4 over rotor_env.physics.reference_numpy.rotor_rhs_numpy on inputs it builds
+itself from the preset, the flight condition and the Ritz basis (reference_rotor; built before timing, not
+timed). Compilation is excluded (one warm-up run first); each figure is the best of three timed runs.
 Prints one JSON line with --json:
 {"revs_per_s": ..., "numpy_revs_per_s": ..., "ratio": ..., "config": {...}}.
 """
@@ -24,7 +25,7 @@ import time  # noqa: E402
 import numpy as np  # noqa: E402
 
 from rotor_env.config import load_preset  # noqa: E402
-from rotor_env.physics.reference_numpy import rk4_numpy  # noqa: E402
+from rotor_env.physics.reference_numpy import reference_rotor, rk4_numpy  # noqa: E402
 from rotor_env.sim.simulator import FlightCondition, Simulator  # noqa: E402
 
 
@@ -45,11 +46,12 @@ def main() -> int:
     jit_rps = a.revs / best
     n = a.numpy_revs * sim.steps_per_rev
     cb = np.full(sim.n_blades, 0.5 * sim.c_max)
-    rk4_numpy(sim.y, sim.t, sim.dt, 2, cb, sim.P)   # warm
+    ref = reference_rotor(sim)
+    rk4_numpy(sim.y, sim.t, sim.dt, 2, cb, ref)     # warm
     best_np = float("inf")
     for _ in range(3):                         # best of 3 for both implementations (the machine is shared)
         t0 = time.perf_counter()
-        rk4_numpy(sim.y, sim.t, sim.dt, n, cb, sim.P)
+        rk4_numpy(sim.y, sim.t, sim.dt, n, cb, ref)
         best_np = min(best_np, time.perf_counter() - t0)
     np_rps = a.numpy_revs / best_np
     bs = sim.basis

@@ -22,7 +22,7 @@ from rotor_env.config import load_preset
 from rotor_env.physics.aero import atan2_fast, prandtl_tip_loss
 from rotor_env.physics.kernel import E_AC_AFT, E_SWEEP_COS, E_SWEEP_SIN, N_WORK, rotor_eval
 from rotor_env.physics.loads import BL, EL, ROT
-from rotor_env.physics.reference_numpy import rotor_rhs_numpy
+from rotor_env.physics.reference_numpy import reference_rotor, rotor_rhs_numpy
 from rotor_env.sim.simulator import FlightCondition, Simulator
 
 
@@ -90,13 +90,14 @@ def test_zero_sweep_leaves_every_element_straight_and_the_kernel_matches_the_ref
     el = sim.P[1]
     assert np.all(el[:, E_SWEEP_COS] == 1.0) and np.all(el[:, E_SWEEP_SIN] == 0.0) and np.all(el[:, E_AC_AFT] == 0.0)
     assert not np.any(sim.swept_elements)
+    ref = reference_rotor(sim)
     rng = np.random.default_rng(5)
     for _ in range(5):
         y = sim.y + rng.normal(size=sim.n_y) * np.maximum(np.abs(sim.y), 1e-3) * 0.5
         y[-1] = abs(y[-1])
         t = rng.uniform(0.0, 1.0)
         a = _eval(sim, N_WORK, y, t)[0]
-        b = rotor_rhs_numpy(y, t, sim.act[:, 1].copy(), sim.P)
+        b = rotor_rhs_numpy(y, t, sim.act[:, 1].copy(), ref)
         assert np.max(np.abs(a - b) / np.maximum(np.abs(b), 1e-9 * np.abs(b).max())) < 1e-10
 
 
