@@ -1,7 +1,7 @@
-"""``python -m validation``: regenerate docs/validation.md."""
+"""``python -m validation``: regenerate docs/validation.md (validation.runner)."""
 
 import sys
 
-from .cases import main
+from .runner import main
 
 sys.exit(main())

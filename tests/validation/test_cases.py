@@ -12,16 +12,10 @@ import pytest
 
 from rotor_env.config import load_preset
 from rotor_env.physics.loads import ROT
+from rotor_env.sim.analysis import harmonics, pareto_front, stall_free_speed
 from rotor_env.sim.helicopter import level_flight
 from rotor_env.sim.trim import simulate_trimmed, trimmed_state
-from validation.cases import (
-    clean_speed_kmh,
-    harmonics,
-    metrics,
-    pareto_front,
-    pullup_run,
-    trimmed_run,
-)
+from validation.runs import metrics, pullup_run, trimmed_run
 
 KMH = 1 / 3.6
 
@@ -247,11 +241,11 @@ def test_fig3a_reduced_rotor_speed_needs_less_power(hingeless_400):
 # --- helpers of the report ------------------------------------------------------------------------------------
 
 
-def test_clean_speed_interpolates_the_first_sign_change():
-    assert clean_speed_kmh([300.0, 310.0, 320.0], [1.0, -1.0, -2.0])[1] == pytest.approx(305.0)
-    assert clean_speed_kmh([300.0, 310.0], [-1.0, -2.0])[0] == "< 300"
-    assert clean_speed_kmh([300.0, 310.0], [1.0, 0.5])[0] == "> 310"
-    assert clean_speed_kmh([300.0, 310.0], [1.0, None])[0].startswith("> 300")
+def test_stall_free_speed_interpolates_the_first_sign_change():
+    assert stall_free_speed([300.0, 310.0, 320.0], [1.0, -1.0, -2.0])[1] == pytest.approx(305.0)
+    assert stall_free_speed([300.0, 310.0], [-1.0, -2.0])[0] == "< 300"
+    assert stall_free_speed([300.0, 310.0], [1.0, 0.5])[0] == "> 310"
+    assert stall_free_speed([300.0, 310.0], [1.0, None])[0].startswith("> 300")
 
 
 def test_pareto_front_keeps_non_dominated_points():

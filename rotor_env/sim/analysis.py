@@ -1,0 +1,82 @@
+"""Post-processing of simulator results that is not tied to one study: harmonics of a revolution, the speed up to
+which a stall margin stays positive, Pareto fronts of (cost, cost) points, and the split of a station's angle of
+attack into control pitch, elastic torsion and inflow angle.
+
+Used by the validation report (validation/) and available to any caller of the simulator.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..config import Preset
+from ..physics.loads import BL
+from .simulator import SimResult, Simulator
+
+__all__ = ["harmonics", "stall_free_speed", "pareto_front", "twist_at", "alpha_budget"]
+
+
+def harmonics(y: np.ndarray, n_max: int = 6) -> np.ndarray:
+    """Amplitudes of harmonics 0..n_max of one revolution sampled uniformly (mean, then cosine+sine
+    amplitude of each n/rev)."""
+    c = np.fft.rfft(np.asarray(y, float)) / y.size
+    amp = 2.0 * np.abs(c[: n_max + 1])
+    amp[0] = abs(c[0].real)
+    return amp
+
+
+
+def stall_free_speed(speeds: list[float], margins: list[float | None]) -> tuple[str, float | None]:
+    """The speed up to which the stall margin stays ≥ 0 (linear interpolation of the first sign change
+    along ascending speeds; None entries are failed trims). Returns (text, value)."""
+    pts = [(v, m) for v, m in zip(speeds, margins, strict=True)]
+    prev = None
+    for v, m in pts:
+        if m is None:
+            if prev is None:
+                return (f"no trim at {v:.0f} km/h", None)
+            return (f"> {prev[0]:.0f} (no trim beyond)", prev[0])
+        if m < 0.0:
+            if prev is None:
+                return (f"< {v:.0f}", None)
+            v0, m0 = prev
+            x = v0 + (v - v0) * m0 / (m0 - m)
+            return (f"{x:.0f}", x)
+        prev = (v, m)
+    return (f"> {pts[-1][0]:.0f}", pts[-1][0])
+
+
+def pareto_front(points: list[tuple[float, float]]) -> list[tuple[float, float]]:
+    """Non-dominated (x, y) points, both to be minimised, sorted by x."""
+    pts = sorted(set(points))
+    front, best = [], math.inf
+    for x, y in pts:
+        if y < best - 1e-15:
+            front.append((x, y))
+            best = y
+    return front
+
+
+
+def twist_at(preset: Preset, r_over_R: float) -> float:
+    return float(np.interp(r_over_R, preset.blade.r_over_R, preset.blade.twist_deg))
+
+
+def alpha_budget(preset: Preset, tr, sim: Simulator, res: SimResult, psi_deg: float, r: float = 0.98) -> dict:
+    """α at station r of blade 0 split as α = θ(r, ψ) + φ_tip − φ_inflow (seed 001 eq. 2): the control pitch
+    with twist, the elastic tip torsion (the station's torsion ≈ the tip's) and the inflow angle
+    atan(U_P/U_T), which carries the flapping velocity."""
+    sl = res.last_revs(1)
+    b = res.blade[sl, 0]
+    p = np.degrees(b[:, BL.PSI])
+    i = int(np.argmin(np.abs((p - psi_deg + 180.0) % 360.0 - 180.0)))
+    a, _ = sim.station_alpha_margin(res, r)
+    c = tr.controls
+    ps = math.radians(p[i])
+    th = math.degrees(c["collective_rad"] + c["cyclic_lateral_rad"] * math.cos(ps)
+                      + c["cyclic_longitudinal_rad"] * math.sin(ps)) + twist_at(preset, r) - twist_at(preset, 0.75)
+    phi = math.degrees(b[i, BL.PHI_TIP])
+    al = math.degrees(a[sl][i, 0])
+    return {"theta": th, "phi": phi, "alpha": al, "inflow": th + phi - al, "beta": math.degrees(b[i, BL.BETA])}

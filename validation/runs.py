@@ -1,0 +1,142 @@
+"""Trimmed and untrimmed runs of the validation cases and the figures the report reads from them.
+
+Every number comes from the simulator and trim APIs (:func:`rotor_env.sim.trim.trimmed_state`,
+:func:`rotor_env.sim.trim.simulate_trimmed`, :func:`rotor_env.cli.simulate.summarize`,
+:class:`rotor_env.sim.simulator.Simulator`); general post-processing lives in :mod:`rotor_env.sim.analysis`.
+Trims are taken from (and stored in) the trim cache (rotor_env.sim.trim_cache): the shipped grid covers mi8_v1 and
+mi8_v2; the sweeps and the other presets are trimmed on first use (about 0.3-3 s each) and then cached.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from rotor_env.config import Preset
+from rotor_env.physics.loads import BL, EL, ROT
+from rotor_env.sim import trim_cache as cache
+from rotor_env.sim.analysis import harmonics
+from rotor_env.sim.simulator import FlightCondition, SimResult, SimulationDiverged, Simulator
+
+__all__ = ["KMH", "metrics", "trimmed_run", "pullup_run", "lock_variant", "sector_variant"]
+
+KMH = 1.0 / 3.6
+
+
+def metrics(res: SimResult, sim: Simulator) -> dict:
+    """:func:`rotor_env.cli.simulate.summarize` plus the extra figures the report needs (last revolution).
+
+    Added: ψ of the smallest stall margin at r/R 0.98 and 0.91 (retreating side, any blade), flapping
+    peak-to-peak on the retreating and the advancing half separately, mean flap angle, blade pitch at
+    0.75R at ψ = 270°, largest pitch, the harmonics of blade 0's feathering-hinge moment, the mean roll
+    moment per blade over the retreating half, tip torsion of blade 0 against ψ (min, max, value at 90°),
+    thrust peak-to-peak and its N_b/rev amplitude, and the peak α over the disk outside reverse and slow
+    flow (U_T > 0.1 ΩR, the stall metric's filter) with its ψ and r/R.
+    """
+    from rotor_env.cli.simulate import summarize
+    s = summarize(res, sim)
+    sl = res.last_revs(1)
+    bl = res.blade[sl]
+    psi = bl[:, :, BL.PSI]
+    ret = np.sin(psi) < 0.0
+    s["psi_min_margin_deg"] = {}
+    for st in ("0.91", "0.98"):
+        _, m = sim.station_alpha_margin(res, float(st))
+        m = np.where(ret, m[sl], np.inf)
+        i = np.unravel_index(np.argmin(m), m.shape)
+        s["psi_min_margin_deg"][st] = float(np.degrees(psi[i]))
+    beta = bl[:, :, BL.BETA]
+    s["flap_ptp_retreating_deg"] = float(max(np.degrees(np.ptp(beta[ret[:, b], b])) for b in range(sim.n_blades)))
+    s["flap_ptp_advancing_deg"] = float(max(np.degrees(np.ptp(beta[~ret[:, b], b])) for b in range(sim.n_blades)))
+    s["flap_mean_deg"] = float(np.degrees(beta.mean()))
+    f = sim.flight
+    s["pitch_270_deg"] = math.degrees(f.collective_rad - f.cyclic_longitudinal_rad)
+    s["pitch_max_deg"] = float(np.degrees(bl[:, :, BL.PITCH].max()))
+    s["pitch_max_psi_deg"] = float(np.degrees(psi[:, 0][np.argmax(bl[:, 0, BL.PITCH])]))
+    s["hinge_harmonics_Nm"] = harmonics(bl[:, 0, BL.M_HINGE]).tolist()
+    s["roll_per_blade_retreating_mean_Nm"] = float(bl[:, :, BL.ROLL][ret].mean())
+    phi = np.degrees(bl[:, 0, BL.PHI_TIP])
+    p0 = np.degrees(psi[:, 0])
+    s["tip_torsion_min_deg"], s["tip_torsion_min_psi_deg"] = float(phi.min()), float(p0[np.argmin(phi)])
+    s["tip_torsion_max_deg"], s["tip_torsion_max_psi_deg"] = float(phi.max()), float(p0[np.argmax(phi)])
+    order = np.argsort(p0)
+    s["tip_torsion_90_deg"] = float(np.interp(90.0, p0[order], phi[order], period=360.0))
+    th = res.rotor[sl, ROT.THRUST]
+    s["thrust_ptp_N"] = float(np.ptp(th))
+    s["thrust_nb_amp_N"] = float(harmonics(th, sim.n_blades)[sim.n_blades])
+    s["torque_ptp_Nm"] = float(np.ptp(res.rotor[sl, ROT.TORQUE]))
+    a = res.element[sl, :, :, EL.ALPHA]
+    ut = res.element[sl, :, :, EL.UT]
+    a_ok = np.where(ut > 0.1, a, -np.inf)
+    i = np.unravel_index(np.argmax(a_ok), a_ok.shape)
+    s["disk_alpha_max_deg"] = float(np.degrees(a_ok[i]))
+    s["disk_alpha_max_psi_deg"] = float(np.degrees(psi[i[0], i[1]]))
+    s["disk_alpha_max_r"] = float(res.r_el_m[i[2]] / res.radius_m)
+    flags = res.element[sl, :, :, EL.FLAGS].astype(int)
+    st = (flags & 1) > 0
+    s["stall_r_min"] = float(res.r_el_m[st.any(axis=(0, 1))].min() / res.radius_m) if st.any() else None
+    return s
+
+
+def trimmed_run(preset: Preset, v_kmh: float, law: str = "hinged", lock_model: str | None = None,
+                stiffness: float | None = None, n_revs: int = 2, warm=None, ladder: bool = False):
+    """(TrimResult, Simulator | None, SimResult | None, metrics | None) of a trimmed case.
+
+    ``warm``: a converged TrimResult of a compatible simulator (same basis) to start from; if that solve
+    fails, the trim's own cold path (hinged first, stiffness and speed continuation) is tried. With
+    ``ladder`` a failed warm solve first tries the stiffness in steps of ¼ from the warm state. Failed trims
+    are stored flagged in the cache and returned with their last finite state (metrics None if even that
+    diverges)."""
+    from rotor_env.sim.trim import simulate_trimmed, trim, trim_cache_key, trimmed_state
+    v = v_kmh * KMH
+    key = trim_cache_key(preset, v, law, lock_model, stiffness)
+    hit = cache.load(key)
+    if hit is not None or warm is None:
+        tr = trimmed_state(preset, v, law, lock_model, stiffness_Nm_per_rad=stiffness)
+    else:
+        tr = trim(preset, v, law, lock_model=lock_model, stiffness_Nm_per_rad=stiffness,
+                  x0=warm.control_vector, state0=warm.state)
+        if not tr.trim_converged and ladder and law != "hinged":
+            c_full = preset.lock.c_max_Nm_per_rad if stiffness is None else stiffness
+            r = warm
+            for frac in (0.25, 0.5, 0.75, 1.0):
+                r = trim(preset, v, law, lock_model=lock_model, stiffness_Nm_per_rad=frac * c_full,
+                         x0=r.control_vector, state0=r.state)
+                if not r.trim_converged:
+                    break
+            if r.trim_converged:
+                tr = r
+                tr.stiffness_Nm_per_rad = float(c_full)
+        if not tr.trim_converged:
+            tr2 = trim(preset, v, law, lock_model=lock_model, stiffness_Nm_per_rad=stiffness)
+            if tr2.trim_converged or not np.all(np.isfinite(tr.residual_vector)):
+                tr = tr2
+        cache.store(key, tr.to_arrays())
+    try:
+        sim, res = simulate_trimmed(preset, tr, n_revs)
+        return tr, sim, res, metrics(res, sim)
+    except (SimulationDiverged, ValueError):
+        return tr, None, None, None
+
+
+def pullup_run(preset: Preset, collective_deg: float, shaft_pitch_deg: float, cyclics_rad: tuple[float, float],
+               speed_kmh: float = 180.0, n_revs: int = 20):
+    """An untrimmed run at given controls (seed 001's pull-ups): (Simulator, SimResult, metrics)."""
+    fl = FlightCondition.level(preset, speed_kmh * KMH, collective_rad=math.radians(collective_deg),
+                               shaft_pitch_rad=math.radians(shaft_pitch_deg), cyclic_lateral_rad=cyclics_rad[0],
+                               cyclic_longitudinal_rad=cyclics_rad[1])
+    sim = Simulator(preset, fl)
+    res = sim.run("hinged", n_revs)
+    return sim, res, metrics(res, sim)
+
+
+
+def lock_variant(preset: Preset, **lock_changes) -> Preset:
+    return preset.replace(lock=dataclasses.replace(preset.lock, **lock_changes))
+
+
+def sector_variant(preset: Preset, **changes) -> Preset:
+    return preset.replace(sector_law=dataclasses.replace(preset.sector_law, **changes))
+
