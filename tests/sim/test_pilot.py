@@ -6,7 +6,6 @@ sensitivity and left a unit-gain loop barely damped)."""
 import numpy as np
 import pytest
 
-from rotor_env import load_preset
 from rotor_env.sim import trim as T
 from rotor_env.sim.pilot import Pilot, loop_spectral_radius, sector_command
 from rotor_env.sim.simulator import Simulator
@@ -15,13 +14,8 @@ V330 = 330.0 / 3.6
 
 
 @pytest.fixture(scope="module")
-def mi8():
-    return load_preset("mi8_v1")
-
-
-@pytest.fixture(scope="module")
-def trims(mi8):
-    return {law: T.trimmed_state(mi8, V330, law, store=False) for law in ("hinged", "sector")}
+def trims(trims330):
+    return trims330   # tests/conftest.py
 
 
 def _settle_rev(residuals, tol):
