@@ -9,7 +9,6 @@ from agents.base import PolicyContext
 from agents.evaluate import iqm, iqm_interval, probability_of_improvement, t_interval95
 from agents.laws import SectorLaw, SectorParams, make_law
 from rotor_env.config import load_preset
-from rotor_env.physics.locks import sector_law_stiffness
 
 
 def _ctx(**kw):
@@ -43,22 +42,22 @@ def test_azimuths_and_inverse_action_mapping():
     assert list(_ctx(action_mode="binary").stiffness_to_action(c)) == [0, 0, 1, 1]
 
 
-def test_sector_law_is_the_one_in_rotor_env():
-    # The agent evaluates rotor_env.physics.locks.sector_law_stiffness at the middle of the coming interval,
-    # with the preset's edges, ramps and fade-in (seed 000 fig. 6, units 29-30).
+def test_sector_law_stiffness_is_the_seed_definition_at_hand_picked_azimuths():
+    """The agent's sector law against seed 000's definition, evaluated by hand (not through the
+    rotor_env function it wraps): C_max on the retreating half ψ ∈ [180°, 360°), cosine ramps
+    ½(1 − cos πx) of the preset's 30° width centred on both edges (seed 000 fig. 6, unit 29), fully faded
+    in after the preset's 5 revolutions (unit 30); the agent evaluates it at the middle of the coming
+    10° interval. Blades at 170°, 185°, 260°, 355°, 20° -> mid 175°, 190°, 265°, 0°, 25°: C/C_max =
+    ½(1 − cos(π/3)) = 0.25, ½(1 − cos(5π/6)) = 0.933, 1, 0.5 (on the edge), 0. Action = 2 C/C_max − 1.
+    Tolerance 1e-6 (float32 actions)."""
     ctx = _ctx()
     law = SectorLaw().bind(ctx)
     s = load_preset("mi8_v1").sector_law
+    assert (s.start_deg, s.end_deg, s.ramp_width_deg, s.fade_in_revs) == (180.0, 360.0, 30.0, 5.0)
     psi = [170.0, 185.0, 260.0, 355.0, 20.0]
-    tl = 0.5                                       # 10 revolutions elapsed: fully faded in
-    act = law.act(_obs(ctx, psi, tl))
-    for b, p in enumerate(psi):
-        mid = math.radians(p + 5.0)
-        t = 2 * math.pi * (10.0 + 5.0 / 360.0)
-        c = sector_law_stiffness(mid, t, 1e6, math.radians(s.start_deg), math.radians(s.end_deg),
-                                 math.radians(s.ramp_width_deg), 2 * math.pi * s.fade_in_revs)
-        assert act[b] == pytest.approx(2 * c / 1e6 - 1, abs=1e-6)
-    assert act[2] == pytest.approx(1.0) and act[4] == pytest.approx(-1.0)   # retreating locked, advancing free
+    expect = [0.25, 0.5 * (1 - math.cos(5 * math.pi / 6)), 1.0, 0.5, 0.0]
+    act = law.act(_obs(ctx, psi, time_left=0.5))           # 10 of 20 revolutions elapsed: faded in
+    np.testing.assert_allclose(act, [2 * c - 1 for c in expect], atol=1e-6)
 
 
 def test_fade_in_and_other_laws():

@@ -25,7 +25,6 @@ from rotor_env.envs.rotor_sles import (
     OBS_BLADE_NAMES,
     OBS_ROTOR_NAMES,
     RotorSLESEnv,
-    _pack_flight,
     _template,
 )
 
@@ -243,20 +242,6 @@ def test_scenarios_run(scenario):
         assert np.all(np.isfinite(obs)) and not term
     if scenario == "pullup":
         assert e.controls_rad[0] > x0[0] + 0.5 * math.radians(1.0)
-
-
-def test_pack_flight_matches_the_simulator():
-    from rotor_env.sim.simulator import FlightCondition, Simulator
-    e = RotorSLESEnv(**FAST)
-    tpl = _template(e.cfg)
-    p = e.cfg.preset
-    f = FlightCondition.level(p, 90.0, collective_rad=0.2, cyclic_lateral_rad=0.03, cyclic_longitudinal_rad=-0.1,
-                              shaft_pitch_rad=-0.08)
-    sim = Simulator(p, f, lock_model=e.cfg.lock_model)
-    sc, qg = np.zeros_like(sim.P[0]), np.zeros_like(sim.P[9])
-    _pack_flight(sc, qg, tpl, 90.0, f.density_kg_m3, f.speed_of_sound_m_s,
-                 np.array([0.2, 0.03, -0.1, -0.08]))
-    assert np.array_equal(sc, sim.P[0]) and np.array_equal(qg, sim.P[9])
 
 
 def test_kernel_matches_simulator_step():

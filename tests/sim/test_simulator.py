@@ -18,16 +18,6 @@ from rotor_env.physics.loads import BL, EL, ROT, periodicity, stall_flags
 from rotor_env.sim.simulator import FlightCondition, SimulationDiverged, Simulator
 
 
-@pytest.fixture(scope="module")
-def mi8():
-    return load_preset("mi8_v1")
-
-
-@pytest.fixture(scope="module")
-def sim330(mi8):
-    return Simulator(mi8, FlightCondition.level(mi8, 330 / 3.6))
-
-
 def test_fast_table_equals_airfoils_lookup():
     """The re-laid table gives airfoils.lookup's bilinear surface to round-off (random α, Mach)."""
     packed = pack_airfoils([load_airfoil("naca0012"), load_airfoil("naca23012")])
@@ -61,18 +51,15 @@ def test_run_outputs_shapes_finite_and_periodic(sim330, mi8):
     assert cb[np.argmin(np.abs(psi - 1.5 * math.pi))] > 0.9e6
     assert cb[np.argmin(np.abs(psi - 0.5 * math.pi))] < 0.05e6
     assert res.periodicity() < 0.02
-    # the lock moment is the root moment of an articulated blade: C_b (β − β_ref)
-    np.testing.assert_allclose(res.blade[sl, :, BL.M_ROOT],
-                               res.blade[sl, :, BL.C_B] * (res.blade[sl, :, BL.BETA] - res.beta_ref_rad), rtol=0.05,
-                               atol=50.0)
+    # the root moment against an independent force summation: tests/sim/test_force_summation.py
 
 
-def test_hinged_root_moment_is_zero_and_blade_loads_sum_to_rotor(sim330):
+def test_hinged_root_moment_is_zero(sim330):
+    """A free hinge carries no moment. (The hub loads against an independent quadrature of the element
+    forces, not the kernel's own blade sums: tests/sim/test_force_summation.py.)"""
     sim330.reset()
     res = sim330.run("hinged", n_revs=3)
-    assert np.all(res.blade[:, :, BL.M_ROOT] == 0.0)    # a free hinge carries no moment
-    np.testing.assert_allclose(res.blade[:, :, BL.ROLL].sum(axis=1), res.rotor[:, ROT.ROLL], rtol=1e-9, atol=1e-6)
-    np.testing.assert_allclose(res.blade[:, :, BL.TORQUE].sum(axis=1), res.rotor[:, ROT.TORQUE], rtol=1e-9)
+    assert np.all(res.blade[:, :, BL.M_ROOT] == 0.0)
 
 
 def test_step_api_and_state_roundtrip(sim330):
@@ -240,3 +227,24 @@ def test_batched_kernel_equals_one_rotor_at_a_time(mi8):
     for k in range(2):
         np.testing.assert_array_equal(out_bl[k], ref[k].blade)
         np.testing.assert_array_equal(out_rot[k], ref[k].rotor)
+
+
+def test_pack_flight_writes_the_closed_form_flight_record():
+    """pack_flight against closed forms computed here (not against the Simulator, which calls it):
+    μ = V cos α_s / ΩR, μ_z = (−V sin α_s − V_gust cos α_s) / ΩR, V_inplane = V cos α_s, the controls as
+    given, ρ and a, normal gravity g cos α_s (0 without gravity). Layout: rotor_env.physics.layout.flight.
+    Tolerance: 1e-14 relative (a few roundings)."""
+    from rotor_env.physics.layout import flight as FL
+    from rotor_env.sim.simulator import pack_flight
+
+    tip, v, rho, a, gust = 214.0, 90.0, 1.0, 330.0, 2.5
+    th75, th1c, th1s, a_s = 0.2, 0.03, -0.1, -0.08
+    for gravity in (True, False):
+        fl = np.full(FL.N, np.nan)
+        pack_flight(fl, tip, v, rho, a, (th75, th1c, th1s, a_s), gravity, gust_up_m_s=gust)
+        expect = {FL.MU: v * math.cos(a_s) / tip, FL.MU_Z: (-v * math.sin(a_s) - gust * math.cos(a_s)) / tip,
+                  FL.V_INPLANE: v * math.cos(a_s), FL.THETA75: th75, FL.THETA1C: th1c, FL.THETA1S: th1s,
+                  FL.RHO: rho, FL.A_SOUND: a, FL.G_NORMAL: 9.80665 * math.cos(a_s) if gravity else 0.0}
+        assert sorted(expect) == list(range(FL.N))
+        for i, x in expect.items():
+            assert fl[i] == pytest.approx(x, rel=1e-14, abs=1e-300), (i, gravity)
