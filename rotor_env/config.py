@@ -13,14 +13,18 @@ from __future__ import annotations
 import dataclasses
 import math
 import tomllib
+from collections.abc import Sequence
 from dataclasses import dataclass, field, fields
 from importlib import resources
+from numbers import Integral
 from pathlib import Path
 from typing import Any, get_type_hints
 
 __all__ = [
     "ConfigError",
     "check_number",
+    "check_integer",
+    "check_choice",
     "RotorConfig",
     "BladeConfig",
     "LockConfig",
@@ -38,17 +42,55 @@ class ConfigError(ValueError):
     """A preset or argument is invalid; the message names the field and the allowed range."""
 
 
-def check_number(name: str, value: Any, lo: float, hi: float, *, lo_open: bool = False, unit: str = "") -> float:
-    """``value`` as a finite float within [lo, hi] (or (lo, hi] with ``lo_open``), else a ConfigError that
-    names the argument and the allowed range. The one scalar check of the CLIs and the numerical APIs."""
-    rng = f"{'(' if lo_open else '['}{lo:g}, {hi:g}]" + (f" {unit}" if unit else "")
+def _interval(lo: float, hi: float, lo_open: bool, hi_open: bool, unit: str) -> str:
+    """' in [lo, hi] UNIT', ' >= lo UNIT' (hi = +inf), ' <= hi UNIT' (lo = -inf), ' (UNIT)' (both infinite)."""
+    if math.isinf(lo) and math.isinf(hi):
+        return f" ({unit})" if unit else ""
+    if math.isinf(hi):
+        text = f" {'>' if lo_open else '>='} {lo:g}"
+    elif math.isinf(lo):
+        text = f" {'<' if hi_open else '<='} {hi:g}"
+    else:
+        text = f" in {'(' if lo_open else '['}{lo:g}, {hi:g}{')' if hi_open else ']'}"
+    return text + (f" {unit}" if unit else "")
+
+
+def check_number(name: str, value: Any, lo: float, hi: float, *, lo_open: bool = False, hi_open: bool = False,
+                 unit: str = "") -> float:
+    """``value`` as a finite float within [lo, hi] (either end open with ``lo_open`` / ``hi_open``; ±inf for
+    a one-sided range), else a ConfigError that names the argument and the allowed range:
+    ``NAME = V is out of range: must be a finite number in [lo, hi] UNIT``. Booleans and strings are not
+    numbers. The one scalar check of the CLIs, the env and the numerical APIs (with :func:`check_integer`
+    and :func:`check_choice`)."""
+    rng = _interval(lo, hi, lo_open, hi_open, unit)
     try:
+        if isinstance(value, (bool, str, bytes)):
+            raise TypeError
         v = float(value)
     except (TypeError, ValueError):
-        raise ConfigError(f"{name} = {value!r} must be a number in {rng}") from None
-    if not (math.isfinite(v) and (lo < v if lo_open else lo <= v) and v <= hi):
-        raise ConfigError(f"{name} = {value!r} is out of range: must be a finite number in {rng}")
+        raise ConfigError(f"{name} = {value!r} must be a number{rng}") from None
+    if not (math.isfinite(v) and (lo < v if lo_open else lo <= v) and (v < hi if hi_open else v <= hi)):
+        raise ConfigError(f"{name} = {value!r} is out of range: must be a finite number{rng}")
     return v
+
+
+def check_integer(name: str, value: Any, lo: int, hi: int, *, hi_open: bool = False) -> int:
+    """``value`` as an int within [lo, hi] (or [lo, hi) with ``hi_open``; hi = +inf for no upper bound),
+    else a ConfigError ``NAME = V is out of range: must be an integer in [lo, hi]``. Python and NumPy
+    integers (numbers.Integral) only: no booleans, no floats (2.0 included)."""
+    rng = _interval(lo, hi, False, hi_open, "")
+    if isinstance(value, bool) or not isinstance(value, Integral):
+        raise ConfigError(f"{name} = {value!r} must be an integer{rng}")
+    if not (lo <= value and (value < hi if hi_open else value <= hi)):
+        raise ConfigError(f"{name} = {value!r} is out of range: must be an integer{rng}")
+    return int(value)
+
+
+def check_choice(name: str, value: Any, choices: Sequence[Any]) -> Any:
+    """``value`` if it is one of ``choices``, else a ConfigError ``NAME = V is not allowed: one of 'a', 'b'``."""
+    if value not in choices:
+        raise ConfigError(f"{name} = {value!r} is not allowed: one of {', '.join(map(repr, choices))}")
+    return value
 
 
 def _f(default: Any = dataclasses.MISSING, *, lo: float | None = None, hi: float | None = None,

@@ -11,6 +11,7 @@ import tomllib
 from pathlib import Path
 
 from rotor_env.config import Preset, preset_from_dict
+from rotor_env.physics.constants import LIFT_SLOPE_PER_RAD, RHO_SL_KG_M3
 
 PRESET_DIR = Path(__file__).resolve().parents[1] / "rotor_env" / "data" / "presets"
 
@@ -30,7 +31,8 @@ def build(base: dict, rotor: dict, blade: dict) -> Preset:
 
 def blade_checks(preset: Preset) -> str:
     """Blade mass (hinge to tip, kg), flap inertia about the hinge I_b (kg·m²) and Lock number
-    γ = ρ a c R⁴ / I_b (sea level ρ = 1.225 kg/m³, lift slope a = 5.73 /rad, mean chord)."""
+    γ = ρ a c R⁴ / I_b (sea level ρ = RHO_SL_KG_M3, lift slope a = LIFT_SLOPE_PER_RAD: rotor_env.physics.constants; mean
+    chord)."""
     import numpy as np
 
     b, R, e = preset.blade, preset.rotor.radius_m, preset.rotor.hinge_offset_m
@@ -38,7 +40,7 @@ def blade_checks(preset: Preset) -> str:
     m = np.interp(r / R, b.r_over_R, b.mass_kg_per_m)
     mass = float(np.trapezoid(m, r)) + b.tip_mass_kg
     ib = float(np.trapezoid(m * (r - e) ** 2, r)) + b.tip_mass_kg * (R - e) ** 2
-    gamma = 1.225 * 5.73 * float(np.mean(b.chord_m)) * R**4 / ib
+    gamma = RHO_SL_KG_M3 * LIFT_SLOPE_PER_RAD * float(np.mean(b.chord_m)) * R**4 / ib
     return f"blade mass (hinge to tip) {mass:.1f} kg, I_b {ib:.0f} kg·m², Lock number {gamma:.2f}"
 
 

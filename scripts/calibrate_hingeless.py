@@ -31,7 +31,8 @@ from calibrate_common import blade_checks, build, load_toml, sig, write_values
 from scipy.optimize import least_squares
 
 from rotor_env.config import Preset, load_preset
-from rotor_env.physics.structure import DEFAULT_N_ELEMENTS, solve_modes
+from rotor_env.physics.modes import solve_modes
+from rotor_env.physics.structure import DEFAULT_N_ELEMENTS
 
 PRESET = "hingeless_6blade"
 

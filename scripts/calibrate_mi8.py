@@ -28,7 +28,8 @@ from calibrate_common import blade_checks, build, load_toml, sig, write_values
 from scipy.optimize import brentq, least_squares
 
 from rotor_env.config import Preset, load_preset
-from rotor_env.physics.structure import DEFAULT_N_ELEMENTS, build_fe_model, modal_analysis
+from rotor_env.physics.modes import modal_analysis
+from rotor_env.physics.structure import DEFAULT_N_ELEMENTS, build_fe_model
 
 PRESETS = ("mi8_v1", "mi8_v2")
 #: seed 000 sec. 5.3's "stiffer blade" variant of Version II: flap EI x STIFF_FACTOR (chosen), same mass.

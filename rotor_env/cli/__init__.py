@@ -11,31 +11,32 @@ library never imports them: the installed ``rotor-env`` script is ``agents.cli:m
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from collections.abc import Callable, Sequence
 from typing import NamedTuple
 
-from ..config import ConfigError
+from ..config import ConfigError, check_number
+
+
+def _number_arg(text: str, lo: float, *, lo_open: bool) -> float:
+    """An argparse value: a finite number >= lo (> lo), checked by rotor_env.config.check_number."""
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    try:
+        return check_number("value", v, lo, math.inf, lo_open=lo_open)
+    except ConfigError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
 
 
 def _positive_float(text: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not v > 0.0:
-        raise argparse.ArgumentTypeError(f"{text!r} must be > 0")
-    return v
+    return _number_arg(text, 0.0, lo_open=True)
 
 
 def _nonneg_float(text: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not v >= 0.0 or v != v or v == float("inf"):
-        raise argparse.ArgumentTypeError(f"{text!r} must be a finite number >= 0")
-    return v
+    return _number_arg(text, 0.0, lo_open=False)
 
 
 def _add_condition_args(p: argparse.ArgumentParser, hover_allowed: bool) -> None:

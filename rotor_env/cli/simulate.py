@@ -29,13 +29,15 @@ from pathlib import Path
 
 import numpy as np
 
-from ..config import ConfigError, load_preset
+from ..config import ConfigError, check_integer, check_number, load_preset
+from ..physics.constants import ALPHA_STATIONS_R_OVER_R, KMH_PER_M_S
 from ..physics.loads import BL, EL, ROT
 from ..sim.simulator import PERIODIC_TOL, FlightCondition, SimResult, SimulationDiverged, Simulator
 
 __all__ = ["run_simulate", "summarize", "write_plots", "STATIONS"]
 
-STATIONS = ("0.91", "0.98")
+#: the JSON keys of the seed 000 stations r/R (figs. 8-9): "0.91", "0.98"
+STATIONS = tuple(str(r) for r in ALPHA_STATIONS_R_OVER_R)
 
 
 def _retreating(res: SimResult, sl: slice) -> np.ndarray:
@@ -120,8 +122,9 @@ def write_plots(runs: list[tuple[str, SimResult, Simulator]], folder: str | Path
 
     def channels(res, sim):
         sl = res.last_revs(1)
-        a98, m98 = sim.station_alpha_margin(res, 0.98)
-        a91, m91 = sim.station_alpha_margin(res, 0.91)
+        r91, r98 = ALPHA_STATIONS_R_OVER_R
+        a98, m98 = sim.station_alpha_margin(res, r98)
+        a91, m91 = sim.station_alpha_margin(res, r91)
         b = res.blade[sl, 0]
         return np.degrees(b[:, BL.PSI]), {
             "sim_alpha_098.png": (np.degrees(a98[sl, 0]), np.degrees(a98[sl, 0] + m98[sl, 0])),
@@ -193,18 +196,15 @@ def write_plots(runs: list[tuple[str, SimResult, Simulator]], folder: str | Path
 def run_simulate(args: argparse.Namespace) -> int:
     """Entry point of ``rotor-env simulate`` (argparse block in rotor_env.cli)."""
     preset = load_preset(args.preset)
-    if not (1 <= args.revs <= 1000):
-        raise ConfigError(f"--revs = {args.revs} is out of range: an integer in [1, 1000] (two or more for "
-                          f"the periodicity measure)")
+    check_integer("--revs", args.revs, 1, 1000)
     controls = {}
     for flag, key in (("collective_deg", "collective_rad"), ("cyclic_lateral_deg", "cyclic_lateral_rad"),
                       ("cyclic_longitudinal_deg", "cyclic_longitudinal_rad"), ("shaft_pitch_deg", "shaft_pitch_rad")):
         v = getattr(args, flag)
         if v is not None:
-            if not math.isfinite(v):
-                raise ConfigError(f"--{flag.replace('_', '-')} = {v!r} must be a finite number of degrees")
-            controls[key] = math.radians(v)
-    speed = args.speed_kmh / 3.6
+            controls[key] = math.radians(check_number(f"--{flag.replace('_', '-')}", v, -math.inf, math.inf,
+                                                      unit="deg"))
+    speed = args.speed_kmh / KMH_PER_M_S
     # Trimmed by default (the trim issue): every result needs a trimmed rotor, because SLES works only
     # through trim (seed 000 sec. 2). Given control flags, or --no-trim, fly those controls untrimmed
     # (first guesses for the ones not given) and report trim_converged false.

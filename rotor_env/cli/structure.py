@@ -20,8 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..config import ConfigError, Preset, load_preset
-from ..physics.structure import ModalResult, fan_crossings, solve_modes, southwell_sweep
+from ..config import ConfigError, Preset, check_integer, load_preset
+from ..physics.modes import ModalResult, fan_crossings, solve_modes, southwell_sweep
 
 __all__ = ["run_modes", "run_fan", "modes_payload", "fan_payload", "TAB2_SET"]
 
@@ -43,8 +43,8 @@ def _selected(res: ModalResult, n_modes: int | None) -> list[int]:
 def modes_payload(preset: Preset, stiffness_Nm_per_rad: float | None = None, omega_fraction: float = 1.0,
                   n_modes: int | None = None) -> dict:
     """The JSON object of ``rotor-env modes`` (see the module docstring for its fixed form)."""
-    if n_modes is not None and (isinstance(n_modes, bool) or not isinstance(n_modes, int) or n_modes < 1):
-        raise ConfigError(f"--n-modes = {n_modes!r} must be a positive integer")
+    if n_modes is not None:
+        check_integer("--n-modes", n_modes, 1, math.inf)
     c = 0.0 if stiffness_Nm_per_rad is None else stiffness_Nm_per_rad
     res = solve_modes(preset, c, omega_fraction, n_per_motion=max(8, n_modes or 0))
     modes = [{"label": res.labels[i], "per_rev": float(res.per_rev[i]), "hz": float(res.freq_hz[i]),

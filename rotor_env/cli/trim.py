@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 
-from ..config import ConfigError, load_preset
+from ..config import check_number, load_preset
+from ..physics.constants import KMH_PER_M_S
 from ..sim.trim import trimmed_state
 
 __all__ = ["run_trim", "trim_from_args"]
@@ -22,10 +22,8 @@ def trim_from_args(args: argparse.Namespace):
     """The :class:`rotor_env.sim.trim.TrimResult` for ``args.preset``, ``args.speed_kmh``, ``args.law``,
     ``args.lock_model`` and ``args.stiffness`` (cached or solved). For ``rotor-env simulate`` too."""
     preset = load_preset(args.preset)
-    v = float(args.speed_kmh)
-    if not (math.isfinite(v) and 0.0 < v <= 540.0):
-        raise ConfigError(f"--speed-kmh = {args.speed_kmh!r} is out of range: a number in (0, 540] km/h")
-    return preset, trimmed_state(preset, v / 3.6, args.law, getattr(args, "lock_model", None),
+    v = check_number("--speed-kmh", args.speed_kmh, 0.0, 540.0, lo_open=True, unit="km/h")
+    return preset, trimmed_state(preset, v / KMH_PER_M_S, args.law, getattr(args, "lock_model", None),
                                  stiffness_Nm_per_rad=getattr(args, "stiffness", None))
 
 

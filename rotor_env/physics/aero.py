@@ -22,7 +22,9 @@ A swept tip (seed 000 sec. 5.3) is handled in the kernel (rotor_env.physics.kern
 theory: the section sees U_N = U_T cos Λ − U_R sin Λ; docs/simulator.md, "Swept tip").
 
 Switch for validation against linear theory (same kernel, issue item 9): ``lift_mode = 1`` is Johnson's
-linear blade-element theory (small angles, U ≈ U_T, c_l = a α, c_d = c_d0, c_m = 0; see element_loads).
+linear blade-element theory (small angles, U ≈ U_T, c_l = a α, c_d = c_d0, c_m = 0; see
+linear_element_loads). The table-lookup loads are computed inline in the kernel's element loop
+(rotor_env.physics.kernel: a non-inlined element function cost 49 ns per element, docs/airfoils.md).
 """
 
 from __future__ import annotations
@@ -32,11 +34,11 @@ import math
 import numpy as np
 from numba import njit
 
-from ..config import ConfigError
-from .airfoils import PackedAirfoils, stall_onset
+from ..config import check_choice, check_integer
+from .airfoils import PackedAirfoils
 
-__all__ = ["element_edges", "element_loads", "prandtl_tip_loss", "tip_loss_exponent", "tip_loss_from_exponent",
-           "FastTable", "make_fast_table", "lookup_fast", "atan2_fast", "wrap_pi", "linear_element_loads"]
+__all__ = ["element_edges", "prandtl_tip_loss", "tip_loss_exponent", "tip_loss_from_exponent",
+           "FastTable", "make_fast_table", "lookup_fast", "atan2_fast", "linear_element_loads"]
 
 
 def element_edges(root_cutout_m: float, radius_m: float, n_elements: int, spacing: str = "cosine") -> np.ndarray:
@@ -45,15 +47,13 @@ def element_edges(root_cutout_m: float, radius_m: float, n_elements: int, spacin
     ``cosine`` (default): r = r_c + (R − r_c) sin(π i / 2n), elements shrinking towards the tip where the
     loads and the tip loss change fastest; ``uniform``: equal widths.
     """
-    if isinstance(n_elements, bool) or int(n_elements) != n_elements or not 4 <= n_elements <= 400:
-        raise ConfigError(f"n_elements = {n_elements!r} is out of range: must be an integer in [4, 400]")
+    check_integer("n_elements", n_elements, 4, 400)
+    check_choice("spacing", spacing, ("cosine", "uniform"))
     i = np.arange(n_elements + 1) / n_elements
     if spacing == "cosine":
         x = np.sin(0.5 * np.pi * i)
-    elif spacing == "uniform":
-        x = i
     else:
-        raise ConfigError(f"spacing = {spacing!r} is not allowed: 'cosine' or 'uniform'")
+        x = i
     return root_cutout_m + (radius_m - root_cutout_m) * x
 
 
@@ -127,16 +127,6 @@ def atan2_fast(y: float, x: float) -> float:
     a = _PI_2 - a if swap else a
     a = math.pi - a if math.copysign(1.0, x) < 0.0 else a
     return math.copysign(a, y)
-
-
-@njit(cache=True)
-def wrap_pi(a: float) -> float:
-    """Angle a ∈ (−2π, 2π) wrapped to [−π, π) by one shift (|θ| < π/2 and atan2 ∈ (−π, π] in α)."""
-    if a >= math.pi:
-        return a - 2.0 * math.pi
-    if a < -math.pi:
-        return a + 2.0 * math.pi
-    return a
 
 
 class FastTable:
@@ -221,7 +211,7 @@ def linear_element_loads(u_t: float, u_p: float, theta_total: float, chord: floa
                          lift_slope: float, cd0: float, tip_factor: float):
     """Johnson's linear blade-element theory (Helicopter Theory sec. 5.2): small angles, U ≈ U_T,
     F_z = ½ρc [a (θ U_T² − U_P U_T) − c_d0 U_P U_T], F_x = ½ρc [a (θ U_T − U_P) U_P + c_d0 U_T²], M_φ = 0.
-    Returns (F_z N/m, F_x N/m, M_φ, α rad, Mach) like :func:`element_loads`. No array argument, so the
+    Returns (F_z N/m, F_x N/m, M_φ, α rad, Mach), as the kernel's table-lookup branch. No array argument, so the
     kernel calling it keeps numba's reference-count pruning (an array passed to a call that is not
     inlined keeps an atomic incref/decref of every array argument of the kernel: ~1/4 of its time)."""
     h = 0.5 * rho * chord
@@ -230,34 +220,3 @@ def linear_element_loads(u_t: float, u_p: float, theta_total: float, chord: floa
     fx = h * (lin * u_p + cd0 * u_t * u_t)
     ut_safe = u_t if abs(u_t) > 1e-9 else 1e-9
     return fz, fx, 0.0, theta_total - u_p / ut_safe, abs(u_t) * inv_a_sound
-
-
-@njit(cache=True)
-def element_loads(u_t: float, u_p: float, theta_total: float, chord: float, rho: float, inv_a_sound: float,
-                  i_af: int, lift_mode: int, lift_slope: float, cd0: float, tip_factor: float,
-                  tab: np.ndarray, alpha0: float, inv_da: float, inv_dm: float):
-    """Sectional loads of one element. Returns (F_z N/m, F_x N/m, M_φ N·m/m, α rad, Mach).
-
-    ``theta_total`` is the pitch including the elastic torsion (rad); velocities in m/s; ``tab`` etc. a
-    :class:`FastTable`.
-    """
-    if lift_mode == 1:
-        return linear_element_loads(u_t, u_p, theta_total, chord, rho, inv_a_sound, lift_slope, cd0, tip_factor)
-    alpha = wrap_pi(theta_total - atan2_fast(u_p, u_t))
-    u2 = u_t * u_t + u_p * u_p
-    u = math.sqrt(u2)
-    mach = u * inv_a_sound
-    cl, cd, cm = lookup_fast(tab, alpha0, inv_da, inv_dm, i_af, alpha, mach)
-    cl *= tip_factor
-    q = 0.5 * rho * chord * u
-    fz = q * (cl * u_t - cd * u_p)
-    fx = q * (cl * u_p + cd * u_t)
-    mphi = q * u * chord * cm
-    return fz, fx, mphi, alpha, mach
-
-
-@njit(cache=True)
-def stall_angles(alpha_crit: np.ndarray, alpha_crit_neg: np.ndarray, mach_grid: np.ndarray, i_af: int,
-                 mach: float) -> tuple[float, float]:
-    """(α_crit(M), α_crit,neg(M)) of airfoil ``i_af``, rad (static stall onset, positive and negative)."""
-    return stall_onset(alpha_crit, mach_grid, i_af, mach), stall_onset(alpha_crit_neg, mach_grid, i_af, mach)

@@ -33,6 +33,12 @@ c_m is about the quarter chord, positive nose-up.
 Bad input: the Python-level functions raise :class:`~rotor_env.config.ConfigError` or ValueError naming
 the field; the jitted kernels return NaN instead of raising (a raise path costs ~25 ns per call in the
 caller's loop, see the performance notes below and docs/airfoils.md).
+
+Length (about 640 lines, over the project's ~600): one data flow from the file to the kernel's lookup,
+kept in one module on purpose. The file rules checked on load are what the lookup's wrapping and clamping
+rely on (periodic ±180° rows, Mach range), and the jitted :func:`lookup` and the NumPy
+:func:`lookup_numpy` must stay side by side to stay the same surface; a third of the lines are the
+error messages that name the file, the field and the allowed range.
 """
 
 from __future__ import annotations
@@ -47,7 +53,7 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
-from ..config import ConfigError, _data_dir, known_airfoils
+from ..config import ConfigError, _data_dir, check_integer, check_number, known_airfoils
 
 __all__ = [
     "AirfoilTable",
@@ -199,11 +205,8 @@ def _validate(t: AirfoilTable, where: str) -> None:
             raise ConfigError(f"{where}: {f} has {arr.size} values; it needs one per Mach number "
                               f"(n_mach = {m.shape[0]})")
         for j, v in enumerate(arr):
-            ok = math.isfinite(v) and (v > lo if lo_open else v >= lo) and (v < hi if hi_open else v <= hi)
-            if not ok:
-                rng = f"{'(' if lo_open else '['}{lo:g}, {hi:g}{')' if hi_open else ']'}"
-                raise ConfigError(f"{where}: {f}[{j}] (mach = {m[j]:g}) = {float(v)!r} is out of range: "
-                                  f"must be in {rng} deg")
+            check_number(f"{where}: {f}[{j}] (mach = {m[j]:g})", float(v), lo, hi, lo_open=lo_open, hi_open=hi_open,
+                         unit="deg")
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -357,8 +360,7 @@ def write_airfoil(table: AirfoilTable, path: str | os.PathLike, *, decimals: int
 
     Coefficients are written with ``decimals`` digits after the point (default 6: 5e-7 rounding).
     """
-    if isinstance(decimals, bool) or not isinstance(decimals, int) or not 1 <= decimals <= 16:
-        raise ValueError(f"decimals = {decimals!r} is out of range: must be an integer in [1, 16]")
+    check_integer("decimals", decimals, 1, 16)
     path = Path(path)
     mach_txt = ", ".join(f"{m:.6g}" for m in table.mach)
     lines = ["# rotor-sles airfoil table: static c_l, c_d, c_m (quarter chord) against alpha and Mach",
@@ -464,10 +466,8 @@ def pack_airfoils(tables: Sequence[AirfoilTable], alpha_step_deg: float | None =
         raise ValueError(f"pack_airfoils: airfoil names must be unique, got {list(names)}")
     if alpha_step_deg is None:
         alpha_step_deg = min([1.0] + [float(np.min(np.diff(t.alpha_deg))) for t in tables])
-    if not (isinstance(alpha_step_deg, (int, float)) and math.isfinite(alpha_step_deg)
-            and 0.05 <= alpha_step_deg <= 10.0):
-        raise ValueError(f"alpha_step_deg = {alpha_step_deg!r} is out of range: must be in [0.05, 10] deg "
-                         f"(the default is the tables' finest α spacing, at most 1 deg)")
+    check_number("alpha_step_deg", alpha_step_deg, 0.05, 10.0,
+                 unit="deg (the default is the tables' finest α spacing, at most 1 deg)")
     n_steps = int(math.ceil(360.0 / alpha_step_deg - 1e-9))
     alpha_deg = np.linspace(-180.0, 180.0, n_steps + 1)
     step = 360.0 / n_steps
@@ -603,8 +603,7 @@ def stall_onset(alpha_crit_rad: np.ndarray, mach_grid: np.ndarray, i_af: int, ma
 
 def _check_i_af(packed: PackedAirfoils, i_af: int) -> None:
     n_af = packed.coef.shape[0]
-    if isinstance(i_af, bool) or not isinstance(i_af, (int, np.integer)) or not 0 <= i_af < n_af:
-        raise ValueError(f"i_af = {i_af!r} is out of range: must be an integer in [0, {n_af})")
+    check_integer("i_af", i_af, 0, n_af, hi_open=True)
 
 
 def _weights(grid: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

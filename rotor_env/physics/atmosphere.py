@@ -8,18 +8,15 @@ from __future__ import annotations
 
 import math
 
-T0_K = 288.15          # sea-level temperature, K
-P0_PA = 101_325.0      # sea-level pressure, Pa
-LAPSE_K_PER_M = 0.0065  # tropospheric lapse rate, K/m
-R_AIR = 287.05287      # specific gas constant of dry air, J/(kg·K)
-GAMMA_AIR = 1.4
-G0 = 9.80665           # standard gravity, m/s²
+from ..config import check_number
+from .constants import G0, GAMMA_AIR, LAPSE_K_PER_M, P0_PA, R_AIR, T0_K
+
+__all__ = ["isa", "G0"]
 
 
 def isa(altitude_m: float) -> tuple[float, float, float]:
     """(density kg/m³, speed of sound m/s, temperature K) at a pressure altitude in [-500, 11000] m."""
-    if not (math.isfinite(altitude_m) and -500.0 <= altitude_m <= 11_000.0):
-        raise ValueError(f"altitude_m = {altitude_m!r} is out of range: must be within [-500, 11000] m (troposphere)")
+    check_number("altitude_m", altitude_m, -500.0, 11_000.0, unit="m (troposphere)")
     t = T0_K - LAPSE_K_PER_M * altitude_m
     p = P0_PA * (t / T0_K) ** (G0 / (LAPSE_K_PER_M * R_AIR))
     return p / (R_AIR * t), math.sqrt(GAMMA_AIR * R_AIR * t), t

@@ -14,6 +14,8 @@ Conventions (non-dimensional on the tip speed ΩR, hub/shaft axes; physics.md):
 
 Models (``INFLOW_MODELS``): ``uniform`` (a prescribed, constant λ: validation), ``momentum`` (dynamic
 uniform λ_0, no first harmonic), ``drees`` (default: dynamic λ_0 with the Drees distribution).
+The local λ(r, ψ) = μ_z + λ_0 (1 + k_x r cos ψ + k_y r sin ψ) is evaluated inline in the kernel's element
+loop (rotor_env.physics.kernel.rotor_eval).
 """
 
 from __future__ import annotations
@@ -22,9 +24,9 @@ import math
 
 from numba import njit
 
-from ..config import ConfigError
+from ..config import check_choice
 
-__all__ = ["INFLOW_MODELS", "inflow_model_code", "drees_coefficients", "local_inflow", "inflow_rate",
+__all__ = ["INFLOW_MODELS", "inflow_model_code", "drees_coefficients", "inflow_rate",
            "glauert_uniform_inflow", "PITT_PETERS_M00"]
 
 INFLOW_MODELS = ("uniform", "momentum", "drees")
@@ -33,8 +35,7 @@ PITT_PETERS_M00 = 8.0 / (3.0 * math.pi)   # apparent-mass term of the uniform in
 
 def inflow_model_code(name: str) -> int:
     """0 uniform (prescribed), 1 momentum, 2 drees; a clear error for anything else."""
-    if name not in INFLOW_MODELS:
-        raise ConfigError(f"inflow_model = {name!r} is not allowed: one of {', '.join(map(repr, INFLOW_MODELS))}")
+    check_choice("inflow_model", name, INFLOW_MODELS)
     return INFLOW_MODELS.index(name)
 
 
@@ -49,20 +50,6 @@ def drees_coefficients(mu: float, lam: float) -> tuple[float, float]:
     if s < 1e-6:
         return 0.0, -2.0 * mu
     return 4.0 / 3.0 * (1.0 - lam_c / h - 1.8 * mu * mu) / s, -2.0 * mu
-
-
-@njit(cache=True)
-def local_inflow(model: int, lam0: float, mu_z: float, kx: float, ky: float, r: float, cos_psi: float,
-                 sin_psi: float) -> float:
-    """Total inflow ratio λ at non-dimensional radius r = r/R and azimuth ψ (cos, sin given).
-
-    For ``uniform`` λ_0 is the prescribed total inflow and μ_z is not added.
-    """
-    if model == 0:
-        return lam0
-    if model == 1:
-        return mu_z + lam0
-    return mu_z + lam0 * (1.0 + kx * r * cos_psi + ky * r * sin_psi)
 
 
 @njit(cache=True)

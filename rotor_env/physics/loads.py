@@ -24,6 +24,8 @@ import math
 import numpy as np
 from numba import njit
 
+from .constants import UT_MIN_OVER_TIP
+
 __all__ = [
     "stall_flags", "STALL_RETREATING", "STALL_ANY", "STALL_NEGATIVE", "REVERSE_FLOW",
     "BL", "ROT", "EL", "periodicity",
@@ -33,7 +35,6 @@ STALL_RETREATING = 1
 STALL_ANY = 2
 STALL_NEGATIVE = 4
 REVERSE_FLOW = 8
-UT_MIN_OVER_TIP = 0.1     # elements slower than 0.1 ΩR are not counted as stalled (issue item 6)
 
 
 @njit(cache=True)

@@ -27,10 +27,9 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
-from ..config import ConfigError, Preset
+from ..config import Preset, check_choice, check_number
 
 __all__ = [
     "LOCK_MODELS",
@@ -101,8 +100,7 @@ def sector_law_params(preset: Preset, c_max_Nm_per_rad: float | None = None,
     """
     s = preset.sector_law
     c = preset.lock.c_max_Nm_per_rad if c_max_Nm_per_rad is None else float(c_max_Nm_per_rad)
-    if not (math.isfinite(c) and c >= 0.0):
-        raise ConfigError(f"c_max_Nm_per_rad = {c!r} is out of range: must be a finite number >= 0")
+    check_number("c_max_Nm_per_rad", c, 0.0, math.inf, unit="N·m/rad")
     om = preset.rotor.omega_rad_s if omega_rad_s is None else float(omega_rad_s)
     return (c, math.radians(s.start_deg), math.radians(s.end_deg), math.radians(s.ramp_width_deg),
             s.fade_in_revs * TWO_PI / om)
@@ -137,13 +135,5 @@ def actuator_step(c_cmd: float, c_rl: float, c_b: float, dt_s: float, rate_limit
 
 def lock_model_code(model: str) -> int:
     """0 for ``spring``, 1 for ``hydraulic``; a clear error otherwise."""
-    if model not in LOCK_MODELS:
-        raise ConfigError(f"lock_model = {model!r} is not allowed: one of {', '.join(map(repr, LOCK_MODELS))}")
+    check_choice("lock_model", model, LOCK_MODELS)
     return LOCK_MODELS.index(model)
-
-
-def sector_law_array(psi_rad: np.ndarray, t_since_on_s: float, params: tuple[float, float, float, float, float]
-                     ) -> np.ndarray:
-    """Vectorised convenience wrapper of :func:`sector_law_stiffness` over blade azimuths (N·m/rad)."""
-    c, s, e, w, f = params
-    return np.array([sector_law_stiffness(float(p), t_since_on_s, c, s, e, w, f) for p in np.ravel(psi_rad)])

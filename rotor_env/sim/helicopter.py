@@ -15,8 +15,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..config import Preset
-from ..physics.atmosphere import G0, isa
+from ..config import Preset, check_number
+from ..physics.atmosphere import isa
+from ..physics.constants import G0
 
 # Mean-blade-element constants. Sources: Johnson, "Helicopter Theory" (1980) sec. 5.12 and Leishman,
 # "Principles of Helicopter Aerodynamics" (2006) ch. 5: induced-power factor κ ≈ 1.15, profile power
@@ -59,13 +60,11 @@ class LevelFlight:
 def level_flight(preset: Preset, speed_m_s: float, *, mass_kg: float | None = None,
                  altitude_m: float | None = None) -> LevelFlight:
     """Force balance, inflow and power of level flight at ``speed_m_s`` (>= 0)."""
-    if not (math.isfinite(speed_m_s) and 0.0 <= speed_m_s <= 200.0):
-        raise ValueError(f"speed_m_s = {speed_m_s!r} is out of range: must be within [0, 200] m/s")
+    check_number("speed_m_s", speed_m_s, 0.0, 200.0, unit="m/s")
     h = preset.helicopter
     r = preset.rotor
     mass = h.mass_kg if mass_kg is None else mass_kg
-    if not (math.isfinite(mass) and mass > 0.0):
-        raise ValueError(f"mass_kg = {mass!r} is out of range: must be > 0")
+    check_number("mass_kg", mass, 0.0, math.inf, lo_open=True, unit="kg")
     rho, _, _ = isa(h.altitude_m if altitude_m is None else altitude_m)
     weight = mass * G0
     wing_lift = h.wing_lift_share * weight
