@@ -16,7 +16,6 @@ import numpy as np
 
 from rotor_env.config import Preset
 from rotor_env.physics.loads import BL, EL, ROT
-from rotor_env.sim import trim_cache as cache
 from rotor_env.sim.analysis import harmonics
 from rotor_env.sim.simulator import FlightCondition, SimResult, SimulationDiverged, Simulator
 
@@ -84,36 +83,12 @@ def trimmed_run(preset: Preset, v_kmh: float, law: str = "hinged", lock_model: s
                 stiffness: float | None = None, n_revs: int = 2, warm=None, ladder: bool = False):
     """(TrimResult, Simulator | None, SimResult | None, metrics | None) of a trimmed case.
 
-    ``warm``: a converged TrimResult of a compatible simulator (same basis) to start from; if that solve
-    fails, the trim's own cold path (hinged first, stiffness and speed continuation) is tried. With
-    ``ladder`` a failed warm solve first tries the stiffness in steps of ¼ from the warm state. Failed trims
-    are stored flagged in the cache and returned with their last finite state (metrics None if even that
-    diverges)."""
-    from rotor_env.sim.trim import simulate_trimmed, trim, trim_cache_key, trimmed_state
-    v = v_kmh * KMH
-    key = trim_cache_key(preset, v, law, lock_model, stiffness)
-    hit = cache.load(key)
-    if hit is not None or warm is None:
-        tr = trimmed_state(preset, v, law, lock_model, stiffness_Nm_per_rad=stiffness)
-    else:
-        tr = trim(preset, v, law, lock_model=lock_model, stiffness_Nm_per_rad=stiffness,
-                  x0=warm.control_vector, state0=warm.state)
-        if not tr.trim_converged and ladder and law != "hinged":
-            c_full = preset.lock.c_max_Nm_per_rad if stiffness is None else stiffness
-            r = warm
-            for frac in (0.25, 0.5, 0.75, 1.0):
-                r = trim(preset, v, law, lock_model=lock_model, stiffness_Nm_per_rad=frac * c_full,
-                         x0=r.control_vector, state0=r.state)
-                if not r.trim_converged:
-                    break
-            if r.trim_converged:
-                tr = r
-                tr.stiffness_Nm_per_rad = float(c_full)
-        if not tr.trim_converged:
-            tr2 = trim(preset, v, law, lock_model=lock_model, stiffness_Nm_per_rad=stiffness)
-            if tr2.trim_converged or not np.all(np.isfinite(tr.residual_vector)):
-                tr = tr2
-        cache.store(key, tr.to_arrays())
+    The trim is :func:`rotor_env.sim.trim.warm_trimmed_state` (cached, or warm-started from ``warm``, with the
+    stiffness ladder if ``ladder``, then the cold path). Failed trims are stored flagged in the cache and
+    returned with their last finite state (metrics None if even that diverges)."""
+    from rotor_env.sim.trim import simulate_trimmed, warm_trimmed_state
+    tr = warm_trimmed_state(preset, v_kmh * KMH, law, lock_model, stiffness_Nm_per_rad=stiffness, warm=warm,
+                            ladder=ladder)
     try:
         sim, res = simulate_trimmed(preset, tr, n_revs)
         return tr, sim, res, metrics(res, sim)

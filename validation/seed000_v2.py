@@ -12,6 +12,7 @@ from rotor_env.config import Preset, load_preset
 from rotor_env.physics.loads import BL
 from rotor_env.sim.analysis import stall_free_speed
 from rotor_env.sim.simulator import FlightCondition, Simulator
+from rotor_env.sim.trim import TRIM_GRID_SPEEDS_KMH, speed_march
 
 from .report import Ctx, Row, case, pct, pyplot, save_png, table
 from .runs import trimmed_run
@@ -21,16 +22,17 @@ V2_LAWS = (("hinged", "hinged", None), ("SLES spring", "sector", "spring"), ("SL
 
 
 def _march(preset: Preset, speeds: list[float], law: str, lm: str | None, log, stop_after_fail: bool) -> dict:
-    out, prev = {}, None
-    for v in sorted(speeds):
-        tr, sim, res, m = trimmed_run(preset, v, law, lm, warm=prev)
-        out[v] = (tr, sim, res, m)
-        ok = tr.trim_converged and m is not None
-        log(f"    {preset.name} {v:5.0f} km/h {law:6s} {lm or '':9s} {'ok' if ok else 'FAILED'}")
-        prev = tr if ok else None
-        if not ok and stop_after_fail:
-            break
-    return out
+    """{speed: (TrimResult, Simulator, SimResult, metrics)}: :func:`rotor_env.sim.trim.speed_march` of
+    :func:`validation.runs.trimmed_run`; a speed counts as reached when its trim converged and its run did not
+    diverge."""
+    def step(v, prev):
+        e = trimmed_run(preset, v, law, lm, warm=None if prev is None else prev[0])
+        log(f"    {preset.name} {v:5.0f} km/h {law:6s} {lm or '':9s} {'ok' if ok(e) else 'FAILED'}")
+        return e
+
+    def ok(e):
+        return e[0].trim_converged and e[3] is not None
+    return speed_march(speeds, step, accept=ok, stop_after_fail=stop_after_fail)
 
 
 @case("v2", "Seed 000, Version II (mi8_v2) at 360 and 400 km/h, the stiffer blade with the swept tip (figs. 16-19), "
@@ -42,7 +44,7 @@ def case_v2(ctx: Ctx) -> tuple[str, list[Row]]:
     rows with their criteria, the prose); the row texts and the body template are most of it, and splitting
     them would only pass their dozens of shared numbers around."""
     plt = pyplot()
-    grid = [float(v) for v in range(250, 421, 10)]
+    grid = list(TRIM_GRID_SPEEDS_KMH)
     speeds = {"mi8_v1": grid, "mi8_v2": grid,
               "mi8_v2_stiff_swept": [330.0, 360.0, 380.0, 400.0, 420.0] if ctx.quick else grid}
     data = {}

@@ -3,6 +3,10 @@
 SLES works only through trim: the lock's hub roll moment lets the cyclic offload the retreating blade
 (seed 000 section 2, "M_kp1 = M_kp2"), so every result is taken at a trimmed rotor.
 
+Size: one module for the trim, its result record, its cache key and its continuation (the one speed march
+and the one stiffness ladder that the trim, the report and the grid generator share, and the shipped grid's
+definition): they change together, and each part is small.
+
 Unknowns x = (θ_0.75, θ_1c, θ_1s, α_s): collective at 0.75 R, lateral and longitudinal cyclic (the
 simulator's θ = θ_0.75 + θ_1c cos ψ + θ_1s sin ψ) and shaft pitch (positive nose-up, forward flight α_s < 0).
 
@@ -43,8 +47,10 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from types import MappingProxyType
+from typing import Any, TypeVar
 
 import numpy as np
 import scipy.optimize
@@ -71,6 +77,8 @@ __all__ = [
     "SOLVE_COUNT", "CONTROL_NAMES", "RESIDUAL_NAMES", "TrimTargets", "TrimTolerances", "TrimResult", "TrimError",
     "trim_targets", "default_tolerances", "wind_axis_loads", "set_controls", "get_controls", "condition_preset",
     "trim", "trimmed_state", "trim_cache_key", "blade_weight_N", "REVS_PER_EVAL",
+    "speed_march", "stiffness_ladder", "continuation_speeds", "warm_trimmed_state", "STIFFNESS_LADDER_FRACTIONS",
+    "TRIM_GRID_SPEEDS_KMH", "TRIM_GRID_MASSES_KG", "TRIM_GRID_LAWS", "TRIM_GRID_LOCK_MODELS", "trim_grid_cases",
 ]
 
 #: number of trims solved in this process (cache hits do not count); see :func:`trimmed_state`
@@ -86,6 +94,20 @@ HYBR_STEP_FACTOR = 1.0      # MINPACK's initial step bound (default 100): small 
 CONTINUATION_FROM_M_S = 250.0 / 3.6   # speed continuation (failed cold start): from here or 100 km/h lower
 CONTINUATION_SPAN_M_S = 100.0 / 3.6
 CONTINUATION_STEP_M_S = 10.0 / 3.6
+#: the lock stiffness steps (fractions of the full level) of :func:`stiffness_ladder`: the fade-in of seed 000 unit 30
+STIFFNESS_LADDER_FRACTIONS = (0.25, 0.5, 0.75, 1.0)
+
+# The shipped trim grid (rotor_env/data/trim_cache): scripts/make_trim_cache.py generates it, the environment
+# (rotor_env.envs.rotor_sles) preloads and interpolates it, the validation report reads it. Every preset's own
+# altitude; for each preset, mass, law and lock model (hinged: the preset's lock model) every speed.
+#: speeds of the shipped trim grid, km/h (10 km/h apart)
+TRIM_GRID_SPEEDS_KMH: tuple[float, ...] = tuple(float(v) for v in range(250, 421, 10))
+#: masses per preset, kg: the preset's own and ±~8 % within the published Mi-8 range (11,100 - 13,000 kg),
+#: and Version II's 1,500 kgf less (seed 000 sec. 5.3)
+TRIM_GRID_MASSES_KG: Mapping[str, tuple[float, ...]] = MappingProxyType(
+    {"mi8_v1": (11100.0, 12000.0, 13000.0), "mi8_v2": (9600.0, 10500.0, 11500.0)})
+TRIM_GRID_LAWS: tuple[str, ...] = ("hinged", "sector")
+TRIM_GRID_LOCK_MODELS: tuple[str, ...] = ("spring", "hydraulic")
 TRIM_VERSION = 2            # bump when the trim algorithm changes what it returns (part of the cache key)
 
 
@@ -455,11 +477,7 @@ def trim(preset: Preset, speed_m_s: float, law: str = "hinged", *, lock_model: s
             return base
         r = solve(v, law, c_full, base.control_vector, base.state)
         if not r.trim_converged:
-            r = base
-            for frac in (0.25, 0.5, 0.75, 1.0):
-                r = solve(v, law, frac * c_full, r.control_vector, r.state)
-                if not r.trim_converged:
-                    break
+            r = stiffness_ladder(lambda c, w: solve(v, law, c, w.control_vector, w.state), base, c_full)
         return r
 
     if x0 is not None or state0 is not None:
@@ -469,11 +487,11 @@ def trim(preset: Preset, speed_m_s: float, law: str = "hinged", *, lock_model: s
         if not result.trim_converged and speed_m_s > CONTINUATION_FROM_M_S + 1e-9:
             # continuation in speed: the first guess at high speed can lie in a deep stall whose transient
             # diverges; trim lower down and step up, each trim warm-started from the previous one
-            v = max(CONTINUATION_FROM_M_S, speed_m_s - CONTINUATION_SPAN_M_S)
-            prev = cold(v)
-            while prev.trim_converged and v < speed_m_s - 1e-9:
-                v = min(speed_m_s, v + CONTINUATION_STEP_M_S)
-                prev = solve(v, law, c_full, prev.control_vector, prev.state)
+            marched = speed_march(continuation_speeds(speed_m_s),
+                                  lambda v, w: cold(v) if w is None else solve(v, law, c_full, w.control_vector,
+                                                                               w.state),
+                                  stop_after_fail=True)
+            v, prev = next(reversed(marched.items()))
             if prev.trim_converged or v >= speed_m_s - 1e-9:
                 result = prev
     result.n_revs, result.n_evals = spent
@@ -586,6 +604,112 @@ def _solve(preset: Preset, speed_m_s: float, law: str, *, lock_model: str | None
         side_force_N=side if math.isfinite(side) else 0.0, sector_active=sector_active,
         wall_time_s=time.perf_counter() - t_start, message=message)
     return result
+
+
+# ---------------------------------------------------------------------------------------------------
+# Continuation: the one speed march and the one stiffness ladder (trim, validation, scripts/make_trim_cache.py)
+# ---------------------------------------------------------------------------------------------------
+
+_R = TypeVar("_R")
+
+
+def stiffness_ladder(solve: Callable[[float, TrimResult], TrimResult], start: TrimResult, c_full: float,
+                     fractions: Iterable[float] = STIFFNESS_LADDER_FRACTIONS) -> TrimResult:
+    """Switch a lock law on in steps: ``solve(fraction * c_full, warm)`` for each of ``fractions`` in turn, each
+    warm-started from the previous result (the first from ``start``, e.g. the trimmed hinged rotor), stopping at
+    the first failure. Returns the last result: converged only when every step converged.
+
+    The fade-in of seed 000 unit 30 as a continuation in stiffness, used when the direct switch to the full level
+    fails (:func:`trim`'s cold path, :func:`warm_trimmed_state` with ``ladder=True``).
+    """
+    r = start
+    for frac in fractions:
+        r = solve(frac * c_full, r)
+        if not r.trim_converged:
+            break
+    return r
+
+
+def speed_march(speeds: Iterable[float], solve: Callable[[float, _R | None], _R], *,
+                accept: Callable[[_R], bool] | None = None, stop_after_fail: bool = False) -> dict[float, _R]:
+    """Solve at ascending ``speeds`` (any unit), each warm-started from the previous accepted result.
+
+    ``solve(v, warm)`` gets ``warm = None`` for the first speed and after a rejected one (a cold start), else the
+    previous result. A result is accepted when ``accept(result)`` is true (default: ``result.trim_converged``);
+    with ``stop_after_fail`` the march ends at the first rejected speed (the speeds above cannot be reached).
+    Returns ``{speed: result}`` in ascending order. Used by :func:`trim`'s speed continuation
+    (:func:`continuation_speeds`), scripts/make_trim_cache.py (the shipped grid) and the validation report.
+    """
+    out: dict[float, _R] = {}
+    prev: _R | None = None
+    for v in sorted(speeds):
+        r = solve(v, prev)
+        out[v] = r
+        ok = bool(r.trim_converged if accept is None else accept(r))
+        prev = r if ok else None
+        if not ok and stop_after_fail:
+            break
+    return out
+
+
+def continuation_speeds(speed_m_s: float) -> list[float]:
+    """The speeds (m/s) of :func:`trim`'s continuation to ``speed_m_s``: from ``CONTINUATION_FROM_M_S`` or
+    ``CONTINUATION_SPAN_M_S`` lower, whichever is higher, in steps of ``CONTINUATION_STEP_M_S``, ending at
+    ``speed_m_s``."""
+    v = max(CONTINUATION_FROM_M_S, speed_m_s - CONTINUATION_SPAN_M_S)
+    out = [v]
+    while v < speed_m_s - 1e-9:
+        v = min(speed_m_s, v + CONTINUATION_STEP_M_S)
+        out.append(v)
+    return out
+
+
+def trim_grid_cases(presets: Iterable[str] | None = None) -> list[tuple[str, float, str, str]]:
+    """(preset name, mass kg, law, lock model) of every speed line of the shipped trim grid
+    (:data:`TRIM_GRID_MASSES_KG` × :data:`TRIM_GRID_LAWS` × :data:`TRIM_GRID_LOCK_MODELS`; hinged rotors once,
+    with the preset's own lock model). Each is trimmed at every :data:`TRIM_GRID_SPEEDS_KMH`."""
+    from ..config import load_preset
+    out = []
+    for name in TRIM_GRID_MASSES_KG if presets is None else presets:
+        base = load_preset(name)
+        for m in TRIM_GRID_MASSES_KG.get(name, (base.helicopter.mass_kg,)):
+            for law in TRIM_GRID_LAWS:
+                for lm in TRIM_GRID_LOCK_MODELS if law != "hinged" else (base.lock.model,):
+                    out.append((name, float(m), law, lm))
+    return out
+
+
+def warm_trimmed_state(preset: Preset, speed_m_s: float, law: str = "hinged", lock_model: str | None = None, *,
+                       stiffness_Nm_per_rad: float | None = None, warm: TrimResult | None = None,
+                       ladder: bool = False, folder=None) -> TrimResult:
+    """The cached trim of this case, or a new one warm-started from ``warm`` (one step of :func:`speed_march`).
+
+    Without ``warm`` (or on a cache hit) this is :func:`trimmed_state`. Otherwise ``warm`` (a converged trim of a
+    compatible simulator, the same basis: e.g. the previous speed of a march, or the hinged rotor at this speed)
+    is the start; if that solve fails, ``ladder=True`` first tries :func:`stiffness_ladder` from ``warm``, then
+    the cold path of :func:`trim` (hinged first, stiffness ladder, speed continuation) is tried, and kept if it
+    converged or the warm result has no finite residual. The result is stored in the cache (``folder``, default
+    the user folder), converged or flagged.
+    """
+    key = trim_cache_key(preset, speed_m_s, law, lock_model, stiffness_Nm_per_rad)
+    if warm is None or cache.load(key) is not None:
+        return trimmed_state(preset, speed_m_s, law, lock_model, stiffness_Nm_per_rad=stiffness_Nm_per_rad,
+                             folder=folder)
+    tr = trim(preset, speed_m_s, law, lock_model=lock_model, stiffness_Nm_per_rad=stiffness_Nm_per_rad,
+              x0=warm.control_vector, state0=warm.state)
+    if not tr.trim_converged and ladder and law != "hinged":
+        c_full = preset.lock.c_max_Nm_per_rad if stiffness_Nm_per_rad is None else stiffness_Nm_per_rad
+        r = stiffness_ladder(lambda c, w: trim(preset, speed_m_s, law, lock_model=lock_model, stiffness_Nm_per_rad=c,
+                                               x0=w.control_vector, state0=w.state), warm, c_full)
+        if r.trim_converged:
+            tr = r
+            tr.stiffness_Nm_per_rad = float(c_full)
+    if not tr.trim_converged:
+        cold = trim(preset, speed_m_s, law, lock_model=lock_model, stiffness_Nm_per_rad=stiffness_Nm_per_rad)
+        if cold.trim_converged or not np.all(np.isfinite(tr.residual_vector)):
+            tr = cold
+    cache.store(key, tr.to_arrays(), folder=folder)
+    return tr
 
 
 # ---------------------------------------------------------------------------------------------------

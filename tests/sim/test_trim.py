@@ -167,3 +167,54 @@ def test_trim_cli_json(tmp_path):
     d = json.loads(out.stdout)
     assert out.returncode == 0 and d["trim_converged"] is True
     assert set(d["trim_residuals"]) == {"vertical_N", "propulsive_N", "roll_Nm", "pitch_Nm"}
+
+
+# --- the one speed march, stiffness ladder and grid definition (rotor_env.sim.trim) -------------------------
+
+
+class _Fake:
+    def __init__(self, v, ok, warm=None):
+        self.v, self.trim_converged, self.warm = v, ok, warm
+
+
+def test_speed_march_warm_starts_from_the_previous_accepted_speed():
+    from rotor_env.sim.trim import speed_march
+    got = speed_march([30.0, 10.0, 20.0, 40.0], lambda v, w: _Fake(v, v != 20.0, None if w is None else w.v))
+    assert list(got) == [10.0, 20.0, 30.0, 40.0]
+    assert [got[v].warm for v in got] == [None, 10.0, None, 30.0]      # cold again after the failed 20
+    short = speed_march([10.0, 20.0, 30.0], lambda v, w: _Fake(v, v != 20.0), stop_after_fail=True)
+    assert list(short) == [10.0, 20.0]
+    acc = speed_march([1.0, 2.0], lambda v, w: (_Fake(v, True), w), accept=lambda e: False)
+    assert acc[2.0][1] is None                                          # rejected by accept: cold start
+
+
+def test_stiffness_ladder_steps_the_level_and_stops_at_the_first_failure():
+    from rotor_env.sim.trim import STIFFNESS_LADDER_FRACTIONS, stiffness_ladder
+    seen = []
+    r = stiffness_ladder(lambda c, w: seen.append((c, w.v)) or _Fake(c, True), _Fake("start", True), 1e6)
+    starts = ["start"] + [f * 1e6 for f in STIFFNESS_LADDER_FRACTIONS[:-1]]
+    assert seen == [(f * 1e6, w) for f, w in zip(STIFFNESS_LADDER_FRACTIONS, starts, strict=True)]
+    assert r.v == 1e6 and r.trim_converged
+    r = stiffness_ladder(lambda c, w: _Fake(c, c < 0.6e6), _Fake("start", True), 1e6)
+    assert r.v == 0.75e6 and not r.trim_converged
+
+
+def test_continuation_speeds_end_at_the_target():
+    from rotor_env.sim.trim import CONTINUATION_FROM_M_S, CONTINUATION_SPAN_M_S, continuation_speeds
+    vs = continuation_speeds(400 / 3.6)
+    # the last step ends within 1e-9 m/s of the target (repeated addition of the step, as the trim always did)
+    assert vs[0] == max(CONTINUATION_FROM_M_S, 400 / 3.6 - CONTINUATION_SPAN_M_S) and abs(vs[-1] - 400 / 3.6) < 1e-9
+    assert len(vs) == 11 and all(b > a for a, b in zip(vs[:-1], vs[1:], strict=True))
+
+
+def test_the_grid_definition_reproduces_every_shipped_file():
+    # TRIM_GRID_* (rotor_env.sim.trim) is the one definition of the shipped grid: its keys are exactly the files
+    from rotor_env.config import load_preset
+    from rotor_env.sim import trim_cache as cache
+    from rotor_env.sim.trim import TRIM_GRID_SPEEDS_KMH, condition_preset, trim_cache_key, trim_grid_cases
+    keys = set()
+    for name, m, law, lm in trim_grid_cases():
+        p = condition_preset(load_preset(name), mass_kg=m)
+        keys |= {trim_cache_key(p, v / 3.6, law, lm) for v in TRIM_GRID_SPEEDS_KMH}
+    shipped = {f.stem for f in cache.shipped_cache_dir().glob("*.npz")}
+    assert keys == shipped
