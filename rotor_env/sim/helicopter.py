@@ -17,15 +17,15 @@ from dataclasses import dataclass
 
 from ..config import Preset, check_number
 from ..physics.atmosphere import isa
-from ..physics.constants import G0
+from ..physics.constants import G0, LIFT_SLOPE_PER_RAD
 
 # Mean-blade-element constants. Sources: Johnson, "Helicopter Theory" (1980) sec. 5.12 and Leishman,
 # "Principles of Helicopter Aerodynamics" (2006) ch. 5: induced-power factor κ ≈ 1.15, profile power
-# P0 = ρA(ΩR)³ σ c_d0/8 (1 + K μ²) with K ≈ 4.65, lift slope a ≈ 5.7 /rad for a rotor section.
+# P0 = ρA(ΩR)³ σ c_d0/8 (1 + K μ²) with K ≈ 4.65. The lift slope a is the project's one value,
+# rotor_env.physics.constants.LIFT_SLOPE_PER_RAD (5.73 /rad = 0.1 /deg).
 INDUCED_POWER_FACTOR = 1.15
 PROFILE_DRAG_CD0 = 0.010
 PROFILE_POWER_K = 4.65
-LIFT_SLOPE_PER_RAD = 5.7
 PROPELLER_EFFICIENCY = 0.80
 
 
