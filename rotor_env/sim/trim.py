@@ -76,7 +76,7 @@ from .simulator import (
 __all__ = [
     "SOLVE_COUNT", "CONTROL_NAMES", "RESIDUAL_NAMES", "TrimTargets", "TrimTolerances", "TrimResult", "TrimError",
     "trim_targets", "default_tolerances", "wind_axis_loads", "set_controls", "get_controls", "condition_preset",
-    "trim", "trimmed_state", "trim_cache_key", "blade_weight_N", "REVS_PER_EVAL",
+    "trim", "trimmed_state", "trim_cache_key", "check_model_options", "blade_weight_N", "REVS_PER_EVAL",
     "speed_march", "stiffness_ladder", "continuation_speeds", "warm_trimmed_state", "STIFFNESS_LADDER_FRACTIONS",
     "TRIM_GRID_SPEEDS_KMH", "TRIM_GRID_MASSES_KG", "TRIM_GRID_LAWS", "TRIM_GRID_LOCK_MODELS", "trim_grid_cases",
 ]
@@ -432,7 +432,8 @@ def trim(preset: Preset, speed_m_s: float, law: str = "hinged", *, lock_model: s
          stiffness_Nm_per_rad: float | None = None, dpsi_deg: float = DEFAULT_DPSI_DEG,
          n_elements: int = DEFAULT_N_ELEMENTS, revs_per_eval: int = REVS_PER_EVAL,
          tolerances: TrimTolerances | None = None, x0: np.ndarray | None = None, state0: dict | None = None,
-         raise_on_failure: bool = False, max_polish: int = MAX_POLISH) -> TrimResult:
+         raise_on_failure: bool = False, max_polish: int = MAX_POLISH,
+         model_options: Mapping[str, Any] | None = None) -> TrimResult:
     """Trim the elastic rotor of ``preset`` in level flight at ``speed_m_s`` under a lock law.
 
     Args:
@@ -449,6 +450,8 @@ def trim(preset: Preset, speed_m_s: float, law: str = "hinged", *, lock_model: s
         state0: warm-start state (Simulator.state of the same configuration), e.g. a neighbouring trim.
         raise_on_failure: raise :class:`TrimError` instead of returning ``trim_converged = False``.
         max_polish: solve passes, each from the periodic state of the previous one.
+        model_options: further keyword options of the :class:`Simulator` (``inflow_model``, ``lift_mode``, ...;
+            :func:`check_model_options`); default the v0 model (rotor_env.sim.trim_cache.V0_MODEL_OPTIONS).
 
     Returns a :class:`TrimResult`; its ``trim_converged`` is True only when every residual lies inside its
     tolerance at a periodic state.
@@ -457,7 +460,7 @@ def trim(preset: Preset, speed_m_s: float, law: str = "hinged", *, lock_model: s
     SOLVE_COUNT += 1
     t_start = time.perf_counter()
     kw = dict(lock_model=lock_model, dpsi_deg=dpsi_deg, n_elements=n_elements, revs_per_eval=revs_per_eval,
-              tolerances=tolerances, max_polish=max_polish)
+              tolerances=tolerances, max_polish=max_polish, model_options=check_model_options(model_options))
     spent = [0, 0]      # simulator revolutions and evaluations of every sub-solve
 
     def solve(v: float, lw: str, c: float | None, xs: np.ndarray | None, st: dict | None) -> TrimResult:
@@ -504,7 +507,7 @@ def trim(preset: Preset, speed_m_s: float, law: str = "hinged", *, lock_model: s
 def _solve(preset: Preset, speed_m_s: float, law: str, *, lock_model: str | None,
            stiffness_Nm_per_rad: float | None, dpsi_deg: float, n_elements: int, revs_per_eval: int,
            tolerances: TrimTolerances | None, x0: np.ndarray | None, state0: dict | None,
-           max_polish: int) -> TrimResult:
+           max_polish: int, model_options: dict[str, Any]) -> TrimResult:
     if not isinstance(preset, Preset):
         raise ConfigError(f"preset must be a rotor_env.config.Preset, got {type(preset).__name__}")
     if law not in LAWS:
@@ -523,7 +526,8 @@ def _solve(preset: Preset, speed_m_s: float, law: str, *, lock_model: str | None
     if x.shape != (4,) or not np.all(np.abs(x) <= CONTROL_LIMIT_RAD):
         raise ConfigError(f"x0 = {x0!r} must be 4 angles in rad within ±{math.degrees(CONTROL_LIMIT_RAD):.0f} deg")
     flight = FlightCondition.level(preset, speed_m_s, **dict(zip(CONTROL_NAMES, x, strict=True)))
-    sim = Simulator(_trim_preset(preset), flight, dpsi_deg=dpsi_deg, n_elements=n_elements, lock_model=lock_model)
+    sim = Simulator(_trim_preset(preset), flight, dpsi_deg=dpsi_deg, n_elements=n_elements, lock_model=lock_model,
+                    **model_options)
     sector_active = not (law == "sector" and speed_m_s * 3.6 < preset.sector_law.switch_on_speed_kmh)
     run_law, run_stiff = law, (None if law == "hinged" else stiffness)
     ev = _Evaluator(sim, run_law, run_stiff, targets, int(revs_per_eval))
@@ -681,7 +685,8 @@ def trim_grid_cases(presets: Iterable[str] | None = None) -> list[tuple[str, flo
 
 def warm_trimmed_state(preset: Preset, speed_m_s: float, law: str = "hinged", lock_model: str | None = None, *,
                        stiffness_Nm_per_rad: float | None = None, warm: TrimResult | None = None,
-                       ladder: bool = False, folder=None) -> TrimResult:
+                       ladder: bool = False, folder=None,
+                       model_options: Mapping[str, Any] | None = None) -> TrimResult:
     """The cached trim of this case, or a new one warm-started from ``warm`` (one step of :func:`speed_march`).
 
     Without ``warm`` (or on a cache hit) this is :func:`trimmed_state`. Otherwise ``warm`` (a converged trim of a
@@ -691,21 +696,22 @@ def warm_trimmed_state(preset: Preset, speed_m_s: float, law: str = "hinged", lo
     converged or the warm result has no finite residual. The result is stored in the cache (``folder``, default
     the user folder), converged or flagged.
     """
-    key = trim_cache_key(preset, speed_m_s, law, lock_model, stiffness_Nm_per_rad)
+    key = trim_cache_key(preset, speed_m_s, law, lock_model, stiffness_Nm_per_rad, model_options=model_options)
     if warm is None or cache.load(key) is not None:
         return trimmed_state(preset, speed_m_s, law, lock_model, stiffness_Nm_per_rad=stiffness_Nm_per_rad,
-                             folder=folder)
-    tr = trim(preset, speed_m_s, law, lock_model=lock_model, stiffness_Nm_per_rad=stiffness_Nm_per_rad,
-              x0=warm.control_vector, state0=warm.state)
+                             folder=folder, model_options=model_options)
+    opts = {"lock_model": lock_model, "model_options": model_options}
+    tr = trim(preset, speed_m_s, law, stiffness_Nm_per_rad=stiffness_Nm_per_rad, x0=warm.control_vector,
+              state0=warm.state, **opts)
     if not tr.trim_converged and ladder and law != "hinged":
         c_full = preset.lock.c_max_Nm_per_rad if stiffness_Nm_per_rad is None else stiffness_Nm_per_rad
-        r = stiffness_ladder(lambda c, w: trim(preset, speed_m_s, law, lock_model=lock_model, stiffness_Nm_per_rad=c,
-                                               x0=w.control_vector, state0=w.state), warm, c_full)
+        r = stiffness_ladder(lambda c, w: trim(preset, speed_m_s, law, stiffness_Nm_per_rad=c, x0=w.control_vector,
+                                               state0=w.state, **opts), warm, c_full)
         if r.trim_converged:
             tr = r
             tr.stiffness_Nm_per_rad = float(c_full)
     if not tr.trim_converged:
-        cold = trim(preset, speed_m_s, law, lock_model=lock_model, stiffness_Nm_per_rad=stiffness_Nm_per_rad)
+        cold = trim(preset, speed_m_s, law, stiffness_Nm_per_rad=stiffness_Nm_per_rad, **opts)
         if cold.trim_converged or not np.all(np.isfinite(tr.residual_vector)):
             tr = cold
     cache.store(key, tr.to_arrays(), folder=folder)
@@ -717,31 +723,49 @@ def warm_trimmed_state(preset: Preset, speed_m_s: float, law: str = "hinged", lo
 # ---------------------------------------------------------------------------------------------------
 
 
+def check_model_options(model_options: Mapping[str, Any] | None) -> dict[str, Any]:
+    """``model_options`` as a dict, checked: each name must be a keyword option of :class:`Simulator` other than
+    those the trim sets itself (``dpsi_deg``, ``n_elements``, ``lock_model``)."""
+    import inspect
+    opts = dict(model_options or {})
+    allowed = set(inspect.signature(Simulator.__init__).parameters) - {
+        "self", "preset", "flight", "dpsi_deg", "n_elements", "lock_model"}
+    bad = sorted(set(opts) - allowed)
+    if bad:
+        raise ConfigError(f"model_options {bad} are not Simulator options: one of {', '.join(sorted(allowed))}")
+    return opts
+
+
 def trim_cache_key(preset: Preset, speed_m_s: float, law: str, lock_model: str | None = None,
                    stiffness_Nm_per_rad: float | None = None, dpsi_deg: float = DEFAULT_DPSI_DEG,
-                   n_elements: int = DEFAULT_N_ELEMENTS, revs_per_eval: int = REVS_PER_EVAL) -> str:
-    """Content hash of everything a trimmed state depends on (rotor_env.sim.trim_cache.cache_key)."""
+                   n_elements: int = DEFAULT_N_ELEMENTS, revs_per_eval: int = REVS_PER_EVAL,
+                   model_options: Mapping[str, Any] | None = None) -> str:
+    """Content hash of everything a trimmed state depends on (rotor_env.sim.trim_cache.cache_key), the model
+    options included: options equal to rotor_env.sim.trim_cache.V0_MODEL_OPTIONS are omitted from the payload
+    (so the v0 model's keys are those of the shipped grid), any other option value enters the key."""
     model = preset.lock.model if lock_model is None else lock_model
     return cache.cache_key(kind="trim", trim_version=TRIM_VERSION, preset=preset, speed_m_s=float(speed_m_s),
                            law=law, lock_model=model, stiffness_Nm_per_rad=_resolve_stiffness(
                                preset, law, stiffness_Nm_per_rad), dpsi_deg=float(dpsi_deg),
-                           n_elements=int(n_elements), revs_per_eval=int(revs_per_eval))
+                           n_elements=int(n_elements), revs_per_eval=int(revs_per_eval),
+                           model_options=check_model_options(model_options))
 
 
 def trimmed_state(preset: Preset, speed_m_s: float, law: str = "hinged", lock_model: str | None = None, *,
                   stiffness_Nm_per_rad: float | None = None, dpsi_deg: float = DEFAULT_DPSI_DEG,
                   n_elements: int = DEFAULT_N_ELEMENTS, store: bool = True, folder=None,
-                  raise_on_failure: bool = False, **trim_kwargs: Any) -> TrimResult:
+                  raise_on_failure: bool = False, model_options: Mapping[str, Any] | None = None,
+                  **trim_kwargs: Any) -> TrimResult:
     """The cached trim of this case, or a new trim (stored unless ``store=False``; failed trims are stored
     too, flagged, so a known-bad case is not re-solved each time)."""
     key = trim_cache_key(preset, speed_m_s, law, lock_model, stiffness_Nm_per_rad, dpsi_deg, n_elements,
-                         trim_kwargs.get("revs_per_eval", REVS_PER_EVAL))
+                         trim_kwargs.get("revs_per_eval", REVS_PER_EVAL), model_options)
     hit = cache.load(key)
     if hit is not None:
         result = TrimResult.from_arrays(hit)
     else:
         result = trim(preset, speed_m_s, law, lock_model=lock_model, stiffness_Nm_per_rad=stiffness_Nm_per_rad,
-                      dpsi_deg=dpsi_deg, n_elements=n_elements, **trim_kwargs)
+                      dpsi_deg=dpsi_deg, n_elements=n_elements, model_options=model_options, **trim_kwargs)
         if store:
             cache.store(key, result.to_arrays(), folder=folder)
     if raise_on_failure and not result.trim_converged:
@@ -750,11 +774,13 @@ def trimmed_state(preset: Preset, speed_m_s: float, law: str = "hinged", lock_mo
 
 
 def simulate_trimmed(preset: Preset, result: TrimResult, n_revs: int = 2, *, dpsi_deg: float = DEFAULT_DPSI_DEG,
-                     n_elements: int = DEFAULT_N_ELEMENTS) -> tuple[Simulator, SimResult]:
+                     n_elements: int = DEFAULT_N_ELEMENTS,
+                     model_options: Mapping[str, Any] | None = None) -> tuple[Simulator, SimResult]:
     """A simulator at the trimmed controls and periodic state of ``result``, and ``n_revs`` revolutions of
-    it under the trimmed law (the sector law fully faded in, as trimmed). For ``rotor-env simulate``."""
+    it under the trimmed law (the sector law fully faded in, as trimmed). For ``rotor-env simulate``.
+    ``model_options``: those the trim was solved with (default the v0 model)."""
     sim = Simulator(_trim_preset(preset), result.flight(preset), dpsi_deg=dpsi_deg, n_elements=n_elements,
-                    lock_model=result.lock_model)
+                    lock_model=result.lock_model, **check_model_options(model_options))
     sim.set_state(result.state)
     stiff = None if result.law == "hinged" else result.stiffness_Nm_per_rad
     return sim, sim.run(result.law, n_revs, stiff)

@@ -1,11 +1,18 @@
 """A plain content-hash store for trimmed periodic states (trim issue, item 5).
 
 Key: SHA-256 of the canonical JSON of everything the stored result depends on (the preset, the flight
-condition, the discretisation, the lock law and model, and ``MODEL_VERSION``). Value: a dictionary of
+condition, the discretisation, the lock law and model, ``MODEL_VERSION`` and the model options). Value: a dictionary of
 NumPy arrays and scalars, stored as ``.npz`` and written atomically. Lookup order: the user cache folder
 (``$ROTOR_ENV_CACHE_DIR``, default ``~/.cache/rotor_env``), then the grid shipped in the package
 (``rotor_env/data/trim_cache``). A stale entry cannot be hit: any change of the inputs, or of the model
 (bump ``MODEL_VERSION``), changes the key.
+
+Model options: every key carries the model's options (:func:`cache_key`'s ``model_options``: the
+simulator's physics switches, ``inflow_model``, ``lift_mode``, ``lock_reference``, ``modes`` ...). Rule: an
+option equal to its value in :data:`V0_MODEL_OPTIONS` (the v0 model that solved every shipped entry) is
+omitted from the hashed payload; any other value, and any option v0 does not have, enters it under
+``model_options``. So the v0 defaults give exactly the keys of the shipped grid, and a new model (another
+inflow, aerodynamics or blade-dynamics option) can never collide with v0's entries.
 """
 
 from __future__ import annotations
@@ -15,8 +22,10 @@ import hashlib
 import io
 import json
 import os
+from collections.abc import Mapping
 from importlib import resources
 from pathlib import Path
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
@@ -26,6 +35,17 @@ from ..io_utils import atomic_write_bytes
 # Bump whenever a change of the physics or the numerics changes a trimmed state for the same inputs.
 MODEL_VERSION = 2
 _SHIPPED = "data/trim_cache"
+
+#: The options of the v0 model (rotor_env.sim.simulator.Simulator's keyword options with the values every
+#: shipped entry was solved with; None = the preset's value). Recorded here, not read from the simulator, so
+#: that a changed default cannot silently reuse v0's entries (tests/sim/test_trim_cache.py checks them against
+#: the simulator's defaults).
+V0_MODEL_OPTIONS: Mapping[str, Any] = MappingProxyType({
+    "modes": (4, 2, 2), "lock_reference": None, "c_max_Nm_per_rad": None, "inflow_model": "drees",
+    "prescribed_inflow": 0.05, "lift_mode": "table", "lift_slope": 5.73, "cd0": 0.01, "tip_loss": True,
+    "gravity": True, "structural_damping": 0.01, "basis_stiffnesses": None, "element_spacing": "cosine",
+    "fe_elements": 40, "n_lock": 1,
+})
 
 
 def _canonical(obj: Any) -> Any:
@@ -44,10 +64,24 @@ def _canonical(obj: Any) -> Any:
     raise TypeError(f"cannot hash a {type(obj).__name__} into a cache key")
 
 
-def cache_key(**inputs: Any) -> str:
-    """Hex SHA-256 of the canonical JSON of ``inputs`` plus ``MODEL_VERSION``."""
-    payload = json.dumps({"model_version": MODEL_VERSION, **_canonical(inputs)}, sort_keys=True,
-                         separators=(",", ":"))
+def model_options_payload(model_options: Mapping[str, Any] | None) -> dict[str, Any]:
+    """The part of ``model_options`` that enters a key: the options whose canonical value differs from
+    :data:`V0_MODEL_OPTIONS`, and every option v0 does not have (module docstring)."""
+    out = {}
+    for k, v in (model_options or {}).items():
+        if k not in V0_MODEL_OPTIONS or _canonical(v) != _canonical(V0_MODEL_OPTIONS[k]):
+            out[str(k)] = _canonical(v)
+    return out
+
+
+def cache_key(*, model_options: Mapping[str, Any] | None = None, **inputs: Any) -> str:
+    """Hex SHA-256 of the canonical JSON of ``inputs`` plus ``MODEL_VERSION`` and the model options that are
+    not v0's (:func:`model_options_payload`; all-v0 options add nothing, so v0's keys stay as they were)."""
+    if "model_options" in inputs:
+        raise TypeError("model_options is the model-options record, not an input")
+    opts = model_options_payload(model_options)
+    body = {"model_version": MODEL_VERSION, **_canonical(inputs), **({"model_options": opts} if opts else {})}
+    payload = json.dumps(body, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(payload.encode("utf-8")).hexdigest()
 
 

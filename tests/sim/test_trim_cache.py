@@ -45,3 +45,56 @@ def test_numba_cache_folder_is_keyed_by_the_sources():
     folder = Path(os.environ["NUMBA_CACHE_DIR"])
     assert folder.name == _numba_cache.source_hash()
     assert _numba_cache.configure() == folder          # idempotent, also in worker processes
+
+
+# --- the model-options record of every key (rotor_env.sim.trim_cache.V0_MODEL_OPTIONS) ----------------------
+
+
+def test_v0_model_options_are_the_simulators_defaults_and_cover_all_its_options():
+    # a changed default or a new Simulator option must be recorded here, so no new model reuses v0's entries
+    import inspect
+
+    from rotor_env.sim.simulator import Simulator
+    params = inspect.signature(Simulator.__init__).parameters
+    options = {k: p.default for k, p in params.items()
+               if k not in ("self", "preset", "flight", "dpsi_deg", "n_elements", "lock_model")}
+    assert {k: cache._canonical(v) for k, v in options.items()} == \
+        {k: cache._canonical(v) for k, v in cache.V0_MODEL_OPTIONS.items()}
+
+
+def test_v0_options_give_todays_keys_and_any_other_option_a_new_key():
+    from rotor_env.sim.trim import trim_cache_key
+    p = load_preset("mi8_v1")
+    v = 330 / 3.6
+    base = trim_cache_key(p, v, "sector", "spring")
+    assert base == trim_cache_key(p, v, "sector", "spring", model_options=dict(cache.V0_MODEL_OPTIONS))
+    assert base == trim_cache_key(p, v, "sector", "spring", model_options={"inflow_model": "drees"})
+    others = [{"inflow_model": "momentum"}, {"lift_mode": "linear"}, {"lock_reference": "precone"},
+              {"modes": (5, 2, 2)}, {"structural_damping": 0.02}, {"tip_loss": False}]
+    keys = {trim_cache_key(p, v, "sector", "spring", model_options=o) for o in others}
+    assert base not in keys and len(keys) == len(others)
+    # an option v0 does not have enters the key whatever its value (payload only; the trim itself refuses it)
+    assert cache.cache_key(x=1) != cache.cache_key(x=1, model_options={"aerodynamics": "quasi_steady"})
+    assert cache.cache_key(x=1) == cache.cache_key(x=1, model_options={"lift_mode": "table"})
+
+
+def test_unknown_model_option_is_refused():
+    from rotor_env.config import ConfigError
+    from rotor_env.sim.trim import trim_cache_key
+    with pytest.raises(ConfigError, match="not Simulator options"):
+        trim_cache_key(load_preset("mi8_v1"), 90.0, "hinged", model_options={"no_such_option": 1})
+
+
+def test_shipped_grid_is_still_hit_by_the_v0_model(tmp_path, monkeypatch):
+    # mi8_v1 at 330 km/h, hinged and sector (both lock models): served from rotor_env/data/trim_cache without
+    # a solve (empty user cache), with and without the v0 options spelled out
+    from rotor_env.sim import trim as trim_mod
+    monkeypatch.setenv("ROTOR_ENV_CACHE_DIR", str(tmp_path))
+    p = load_preset("mi8_v1")
+    n0 = trim_mod.SOLVE_COUNT
+    for law, lm in (("hinged", None), ("sector", "spring"), ("sector", "hydraulic")):
+        for opts in (None, dict(cache.V0_MODEL_OPTIONS)):
+            tr = trim_mod.trimmed_state(p, 330 / 3.6, law, lm, model_options=opts)
+            assert tr.from_cache and tr.trim_converged, (law, lm)
+    assert trim_mod.SOLVE_COUNT == n0
+    assert not list(tmp_path.iterdir())
