@@ -3,7 +3,8 @@
 numba's ``cache=True`` keys each cached kernel on its own file only: a kernel that inlines a function from
 another module (``inline="always"``, or a jitted callee compiled into it) keeps the old machine code after
 that other module changes, until the cache is cleared. Keying the cache folder on the hash of every
-``rotor_env/*.py`` file makes a stale hit impossible, at the price of one recompilation per source change.
+``.py`` file of the package, subpackages included (``rotor_env/**/*.py``), makes a stale hit impossible, at the
+price of one recompilation per source change.
 
 The base folder is ``$NUMBA_CACHE_DIR`` if set (the Makefile sets ``.numba_cache/`` in the checkout), else
 ``~/.cache/rotor_env/numba``; the kernels go to ``<base>/<hash>``. This must run before numba compiles
@@ -17,10 +18,13 @@ import os
 from pathlib import Path
 
 
-def source_hash() -> str:
+def source_hash(root: Path | None = None) -> str:
+    """16 hex digits of the SHA-256 over every ``.py`` file below ``root`` (default: this package), names and
+    contents, in a fixed order."""
     h = hashlib.sha256()
-    for path in sorted(Path(__file__).parent.glob("*.py")):
-        h.update(path.name.encode())
+    root = Path(__file__).parent if root is None else Path(root)
+    for path in sorted(root.rglob("*.py")):
+        h.update(path.relative_to(root).as_posix().encode())
         h.update(path.read_bytes())
     return h.hexdigest()[:16]
 
