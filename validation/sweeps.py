@@ -28,7 +28,7 @@ def _sweep_plan(quick: bool) -> dict[str, list]:
 def _basis_check(preset: Preset, c: float) -> float:
     """Largest relative error of the reduced model's first three flap frequencies at stiffness C against the
     full FE eigen-analysis (docs/simulator.md's accuracy statement), for the basis spanning 0..C_max."""
-    from rotor_env.physics.kernel import basis_flap_frequencies
+    from rotor_env.physics.basis import basis_flap_frequencies
     from rotor_env.physics.structure import solve_modes
     sim = Simulator(preset, FlightCondition.level(preset, 330.0 * KMH))
     red = basis_flap_frequencies(sim.basis, c)[:3]

@@ -20,29 +20,67 @@ each RK4 step in the interval, the same samples the simulator's revolution means
 (rotor_env.sim.simulator.SimResult), so the mean of a revolution's env-step stall terms equals the
 simulator's revolution-mean ``stall_area_fraction``.
 
-Array layout (batch index first, every array C-contiguous float64 unless named):
-    Y (n, n_y) state; ACT (n, n_b, 2) actuator state; T0 (n,) episode time origin, s; NSUB (n,) int64 RK4
-    steps done since the origin (time t = T0 + NSUB·dt, no drift); CMD (n, n_b) command N·m/rad;
-    SC (n, S.N) per-rotor scalar parameters; QG (n, n_q) per-rotor generalised gravity force (both depend
-    on the flight condition); PS the simulator's other packed parameters (shared); KB (n, 5, n_y) RK4
-    stages (KB[i, 0] persists: the RHS at the current state); CBW (n, 3, n_b) stiffness scratch;
-    WORK (n, N_WORK, n_el); ELB (n, n_b, n_el, EL.N), BLB (n, n_b, BL.N), ROTB (n, ROT.N): outputs at the
-    current state; ACC (n, ACC_N) the step's reward samples; REV (n, ROT.N + 1) running sums of the rotor
-    channels (and the sample count) for the pilot's revolution means; STATUS (n,) int64; OBS (n, n_obs)
-    float32.
+Array layout (batch index first, every array C-contiguous float64 unless named), grouped as the kernel's seams:
+    :class:`BatchState` (what a rotor is; pickled with the env): Y (n, n_y) state; ACT (n, n_b, 2) actuator state;
+    T0 (n,) episode time origin, s; NSUB (n,) int64 RK4 steps done since the origin (time t = T0 + NSUB·dt, no
+    drift); CMD (n, n_b) command N·m/rad; FL (n, F.N) flight records (rotor_env.physics.layout.flight: the only
+    per-rotor physics parameters; the RotorModel is shared); STATUS (n,) int64.
+    :class:`BatchScratch`: KB (n, 5, n_y) RK4 stages (KB[i, 0] persists: the RHS at the current state); CBW
+    (n, 3, n_b) stiffness scratch; WORK (n, *work_shape(n_b, n_el)) (rotor_env.physics.kernel.work_shape).
+    :class:`BatchOutputs`: ELB (n, n_b, n_el, EL.N), BLB (n, n_b, BL.N), ROTB (n, ROT.N): outputs at the current
+    state; ACC (n, ACC_N) the step's reward samples; REV (n, ROT.N + 1) running sums of the rotor channels (and
+    the sample count) for the pilot's revolution means; OBS (n, n_obs) float32.
+    OP (OP_N + 3 n_stations,) the observation parameters (OP_* below).
 """
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 from numba import njit, prange
 
-from ..physics.kernel import S, _check_state, rk4_stages, rotor_eval, stall_angles_fast
-from ..physics.loads import BL, EL, ROT
+from ..physics.kernel import check_state, record_loads, rk4_stages, rotor_eval, stall_angles_fast
+from ..physics.layout import blade as BL
+from ..physics.layout import element_out as EL
+from ..physics.layout import model as K
+from ..physics.layout import rotor as ROT
 from ..physics.locks import actuator_step
 
-__all__ = ["ACC_STALL", "ACC_STALL_TOTAL", "ACC_STALL_NEG", "ACC_REVERSE", "ACC_PEAK0", "acc_size",
-           "OBS_PER_BLADE", "OBS_HUB", "OP_N", "split_params", "advance_batch", "advance_serial", "prime_batch"]
+__all__ = ["BatchState", "BatchScratch", "BatchOutputs", "ACC_STALL", "ACC_STALL_TOTAL", "ACC_STALL_NEG",
+           "ACC_REVERSE", "ACC_PEAK0", "acc_size", "OBS_PER_BLADE", "OBS_HUB", "OP_N", "advance_batch",
+           "advance_serial", "prime_batch"]
+
+
+class BatchState(NamedTuple):
+    """What each rotor of a batch is (see the module docstring for shapes)."""
+
+    Y: np.ndarray
+    ACT: np.ndarray
+    T0: np.ndarray
+    NSUB: np.ndarray
+    CMD: np.ndarray
+    FL: np.ndarray
+    STATUS: np.ndarray
+
+
+class BatchScratch(NamedTuple):
+    """Per-rotor scratch of the RK4 steps (KB[i, 0] persists between steps: the RHS at the current state)."""
+
+    KB: np.ndarray
+    CBW: np.ndarray
+    WORK: np.ndarray
+
+
+class BatchOutputs(NamedTuple):
+    """What one env step leaves for the observation, the reward and the pilot."""
+
+    ELB: np.ndarray
+    BLB: np.ndarray
+    ROTB: np.ndarray
+    ACC: np.ndarray
+    REV: np.ndarray
+    OBS: np.ndarray
 
 # columns of ACC (per env): means over the step's samples, then per-blade peak |M_root|/M_allow
 ACC_STALL = 0          # retreating-side stall area fraction (the reward's; rotor_env.physics.loads)
@@ -72,35 +110,18 @@ OP_BOUND = 6           # |observation| bound (clip)
 OP_N_STATIONS = 7      # number of radial stations (the rest: per station element index, weight, airfoil)
 OP_N = 8
 
-def split_params(P: tuple) -> tuple[tuple, int, int]:
-    """(shared part of the simulator's packed parameters, index of sc, index of qgrav).
-
-    The per-rotor parts are ``P[0]`` (scalars: flight condition and controls) and ``P[9]`` (generalised
-    gravity force, g cos α_s); everything else depends on the preset and the discretisation only.
-    """
-    if len(P) != 23:
-        raise ValueError(f"unexpected packed-parameter layout: {len(P)} entries (rotor_env.sim.simulator changed?)")
-    return tuple(P[1:9]) + tuple(P[10:]), 0, 9
-
-
-@njit(cache=True, inline="always")
-def _p(sc, qg, PS):
-    # the simulator's packed-parameter tuple with this rotor's scalars and gravity force
-    return (sc, PS[0], PS[1], PS[2], PS[3], PS[4], PS[5], PS[6], PS[7], qg, PS[8], PS[9], PS[10], PS[11],
-            PS[12], PS[13], PS[14], PS[15], PS[16], PS[17], PS[18], PS[19], PS[20])
-
-
 @njit(cache=True)
-def _prime_one(y, t, act, P, kb, cbw, work, elb, blb, rotb):
+def _prime_one(y, t, act, fl, M, kb, cbw, work, elb, blb, rotb):
     nb = act.shape[0]
     cb = cbw[1]
     for b in range(nb):
         cb[b] = act[b, 1]
-    rotor_eval(y, t, cb, P, kb[0], True, elb, blb, rotb, work)
+    rotor_eval(y, t, cb, fl, M, kb[0], work)
+    record_loads(y, t, cb, fl, M, kb[0], elb, blb, rotb, work)
 
 
 @njit(cache=True)   # no fast-math here: the same results in the serial and the threaded driver
-def _advance_one(y, t0, nsub0, dt, n_sub, cmd, law_par, act, P, kb, cbw, work, elb, blb, rotb, acc, rev,
+def _advance_one(y, t0, nsub0, dt, n_sub, cmd, actuator, act, fl, M, kb, cbw, work, elb, blb, rotb, acc, rev,
                  m_allow_inv):
     """Advance one rotor ``n_sub`` RK4 steps. Returns (steps done, status 0 ok / 1 non-finite / 2 bound)."""
     nb = act.shape[0]
@@ -118,12 +139,12 @@ def _advance_one(y, t0, nsub0, dt, n_sub, cmd, law_par, act, P, kb, cbw, work, e
     nr = rotb.shape[0]
     for s in range(n_sub):
         # samples at the start of the RK4 step (outputs of the state the cached stage belongs to)
-        acc[0] += rotb[ROT_STALL]
-        acc[1] += rotb[ROT_STALL_TOTAL]
-        acc[2] += rotb[ROT_STALL_NEG]
-        acc[3] += rotb[ROT_REVERSE]
+        acc[0] += rotb[ROT.STALL]
+        acc[1] += rotb[ROT.STALL_TOTAL]
+        acc[2] += rotb[ROT.STALL_NEG]
+        acc[3] += rotb[ROT.REVERSE]
         for b in range(nb):
-            r = abs(blb[b, BL_M_ROOT]) * m_allow_inv
+            r = abs(blb[b, BL.M_ROOT]) * m_allow_inv
             if r > acc[4 + b]:
                 acc[4 + b] = r
         for c in range(nr):
@@ -132,14 +153,15 @@ def _advance_one(y, t0, nsub0, dt, n_sub, cmd, law_par, act, P, kb, cbw, work, e
         t = t0 + (nsub0 + s) * dt
         for b in range(nb):
             cb0[b] = act[b, 1]
-            rl, cbn = actuator_step(cmd[b], act[b, 0], act[b, 1], dt, law_par[6], law_par[7])
+            rl, cbn = actuator_step(cmd[b], act[b, 0], act[b, 1], dt, actuator.rate_limit_Nm_per_rad_per_s,
+                                    actuator.lag_time_constant_s)
             act[b, 0] = rl
             act[b, 1] = cbn
             cb1[b] = cbn
             cbm[b] = 0.5 * (cb0[b] + cbn)
         # k1 = f(y, t, cb0) is cached (see the module docstring)
-        rk4_stages(y, yt, t, dt, k1, k2, k3, k4, cbm, cb1, P, elb, blb, rotb, work)
-        status = _check_state(yt, P)
+        rk4_stages(y, yt, t, dt, k1, k2, k3, k4, cbm, cb1, fl, M, work)
+        status = check_state(yt, M)
         if status != 0:
             for c in range(4):
                 acc[c] /= s + 1
@@ -148,7 +170,8 @@ def _advance_one(y, t0, nsub0, dt, n_sub, cmd, law_par, act, P, kb, cbw, work, e
             y[m] = yt[m]
         # the end-of-step outputs: the observation now and the first sample (and stage) of the next step
         t_end = t0 + (nsub0 + s + 1) * dt
-        rotor_eval(y, t_end, cb1, P, k1, True, elb, blb, rotb, work)
+        rotor_eval(y, t_end, cb1, fl, M, k1, work)
+        record_loads(y, t_end, cb1, fl, M, k1, elb, blb, rotb, work)
     for c in range(4):
         acc[c] /= n_sub
     return n_sub, 0
@@ -166,32 +189,32 @@ def _clip(v, bound):
 
 
 @njit(cache=True)
-def _observe_one(y, P, act, elb, blb, rotb, op, obs):
+def _observe_one(y, M, act, elb, blb, rotb, op, obs):
     """Per-blade block (OBS_PER_BLADE entries per blade) and the hub moments of one rotor into ``obs``."""
-    sc = P[0]
-    gvec = P[7]
-    a_crit = P[13]
-    a_crit_neg = P[14]
+    c = M.const
+    gvec = M.g_root
+    a_crit = M.alpha_crit
+    a_crit_neg = M.alpha_crit_neg
     nb = act.shape[0]
-    nf = int(sc[S_N_F])
-    nl = int(sc[S_N_L])
-    nt = int(sc[S_N_T])
+    nf = int(c[K.N_F])
+    nl = int(c[K.N_L])
+    nt = int(c[K.N_T])
     nq = nf + nl + nt
-    nd = nf - int(sc[S_N_QS])
+    nd = nf - int(c[K.N_QS])
     stride = 2 * nq + 1
     bound = op[OP_BOUND]
     ns = int(op[OP_N_STATIONS])
     k = 0
     for b in range(nb):
-        psi = blb[b, BL_PSI]
+        psi = blb[b, BL.PSI]
         obs[k] = np.float32(np.sin(psi))
         obs[k + 1] = np.float32(np.cos(psi))
         for s in range(ns):
             i = int(op[OP_N + 3 * s])
             f = op[OP_N + 3 * s + 1]
             i_af = int(op[OP_N + 3 * s + 2])
-            alpha = (1.0 - f) * elb[b, i, EL_ALPHA] + f * elb[b, i + 1, EL_ALPHA]
-            mach = (1.0 - f) * elb[b, i, EL_MACH] + f * elb[b, i + 1, EL_MACH]
+            alpha = (1.0 - f) * elb[b, i, EL.ALPHA] + f * elb[b, i + 1, EL.ALPHA]
+            mach = (1.0 - f) * elb[b, i, EL.MACH] + f * elb[b, i + 1, EL.MACH]
             ac, _acn = stall_angles_fast(a_crit, a_crit_neg, i_af, mach)
             obs[k + 2 + s] = np.float32(_clip((ac - alpha) * op[OP_MARGIN_INV], bound))
         j = k + 2 + ns
@@ -199,79 +222,61 @@ def _observe_one(y, P, act, elb, blb, rotb, op, obs):
         betad = 0.0
         for m in range(nd):
             betad += gvec[m] * y[o + nq + m]
-        obs[j] = np.float32(_clip(blb[b, BL_BETA] * op[OP_BETA_INV], bound))
+        obs[j] = np.float32(_clip(blb[b, BL.BETA] * op[OP_BETA_INV], bound))
         obs[j + 1] = np.float32(_clip(betad / op[OP_OMEGA] * op[OP_BETA_INV], bound))
-        obs[j + 2] = np.float32(_clip(blb[b, BL_M_ROOT] * op[OP_M_ALLOW_INV], bound))
+        obs[j + 2] = np.float32(_clip(blb[b, BL.M_ROOT] * op[OP_M_ALLOW_INV], bound))
         obs[j + 3] = np.float32(_clip(act[b, 1] * op[OP_C_MAX_INV], bound))
         k = j + 4
-    obs[k] = np.float32(_clip(rotb[ROT_ROLL] * op[OP_HUB_INV], bound))
-    obs[k + 1] = np.float32(_clip(rotb[ROT_PITCH] * op[OP_HUB_INV], bound))
+    obs[k] = np.float32(_clip(rotb[ROT.ROLL] * op[OP_HUB_INV], bound))
+    obs[k + 1] = np.float32(_clip(rotb[ROT.PITCH] * op[OP_HUB_INV], bound))
 
 
-@njit(cache=True, inline="always")
-def _env_step_one(i, Y, T0, NSUB, dt, n_sub, CMD, law_par, ACT, SC, QG, PS, KB, CBW, WORK, ELB, BLB, ROTB, ACC, REV,
-                  STATUS, OBS, OP, m_allow_inv):
-    """One env step of rotor ``i`` (the body shared by :func:`advance_batch` and :func:`advance_serial`)."""
-    P = _p(SC[i], QG[i], PS)
-    done, status = _advance_one(Y[i], T0[i], NSUB[i], dt, n_sub, CMD[i], law_par, ACT[i], P, KB[i], CBW[i],
-                                WORK[i], ELB[i], BLB[i], ROTB[i], ACC[i], REV[i], m_allow_inv)
-    NSUB[i] += done
-    STATUS[i] = status
-    _observe_one(Y[i], P, ACT[i], ELB[i], BLB[i], ROTB[i], OP, OBS[i])
+@njit(cache=True)
+def _env_step_one(i, dt, n_sub, S, W, O, M, actuator, OP, m_allow_inv):
+    """One env step of rotor ``i`` (the body shared by :func:`advance_batch` and :func:`advance_serial`). A call,
+    not inlined: inlined into the ``prange`` body, numba's parfor lowering lost the in-place update of a tuple
+    field (``S.NSUB[i] += done`` did not persist in the threaded driver); one call per rotor and step costs
+    nothing beside its 4·n_sub RHS evaluations."""
+    done, status = _advance_one(S.Y[i], S.T0[i], S.NSUB[i], dt, n_sub, S.CMD[i], actuator, S.ACT[i], S.FL[i], M,
+                                W.KB[i], W.CBW[i], W.WORK[i], O.ELB[i], O.BLB[i], O.ROTB[i], O.ACC[i], O.REV[i],
+                                m_allow_inv)
+    S.NSUB[i] += done
+    S.STATUS[i] = status
+    _observe_one(S.Y[i], M, S.ACT[i], O.ELB[i], O.BLB[i], O.ROTB[i], OP, O.OBS[i])
 
 
 @njit(cache=True, parallel=True)
-def advance_batch(active, Y, T0, NSUB, dt, n_sub, CMD, law_par, ACT, SC, QG, PS, KB, CBW, WORK, ELB, BLB, ROTB,
-                  ACC, REV, STATUS, OBS, OP, m_allow_inv):
-    """Advance every rotor with ``active[i]`` one env step (``n_sub`` RK4 steps) and write its observation.
+def advance_batch(active, dt, n_sub, S, W, O, M, actuator, OP, m_allow_inv):
+    """Advance every rotor with ``active[i]`` one env step (``n_sub`` RK4 steps of ``dt`` s) and write its
+    observation. S, W, O: :class:`BatchState`, :class:`BatchScratch`, :class:`BatchOutputs`; M: the shared
+    rotor_env.physics.kernel.RotorModel; actuator: its ActuatorParams.
 
     Rotors are independent: ``prange`` spreads them over the threads with no shared writes, and each one
     runs the same compiled code whatever the batch size, so a batch of N reproduces N single rotors.
     """
-    n = Y.shape[0]
+    n = S.Y.shape[0]
     for i in prange(n):
         if active[i]:
-            _env_step_one(i, Y, T0, NSUB, dt, n_sub, CMD, law_par, ACT, SC, QG, PS, KB, CBW, WORK, ELB, BLB, ROTB,
-                          ACC, REV, STATUS, OBS, OP, m_allow_inv)
+            _env_step_one(i, dt, n_sub, S, W, O, M, actuator, OP, m_allow_inv)
 
 
 @njit(cache=True)
-def advance_serial(active, Y, T0, NSUB, dt, n_sub, CMD, law_par, ACT, SC, QG, PS, KB, CBW, WORK, ELB, BLB, ROTB,
-                   ACC, REV, STATUS, OBS, OP, m_allow_inv):
+def advance_serial(active, dt, n_sub, S, W, O, M, actuator, OP, m_allow_inv):
     """:func:`advance_batch` without the thread pool (one rotor: no parallel-region start-up cost)."""
-    n = Y.shape[0]
+    n = S.Y.shape[0]
     for i in range(n):
         if active[i]:
-            _env_step_one(i, Y, T0, NSUB, dt, n_sub, CMD, law_par, ACT, SC, QG, PS, KB, CBW, WORK, ELB, BLB, ROTB,
-                          ACC, REV, STATUS, OBS, OP, m_allow_inv)
+            _env_step_one(i, dt, n_sub, S, W, O, M, actuator, OP, m_allow_inv)
 
 
 @njit(cache=True)
-def prime_batch(mask, Y, T0, NSUB, dt, ACT, SC, QG, PS, KB, CBW, WORK, ELB, BLB, ROTB, OBS, OP):
+def prime_batch(mask, dt, S, W, O, M, OP):
     """Refresh the cached first stage, the outputs and the observation of the rotors with ``mask[i]`` (after a
     reset or a control change)."""
-    n = Y.shape[0]
+    n = S.Y.shape[0]
     for i in range(n):
         if not mask[i]:
             continue
-        P = _p(SC[i], QG[i], PS)
-        _prime_one(Y[i], T0[i] + NSUB[i] * dt, ACT[i], P, KB[i], CBW[i], WORK[i], ELB[i], BLB[i], ROTB[i])
-        _observe_one(Y[i], P, ACT[i], ELB[i], BLB[i], ROTB[i], OP, OBS[i])
-
-
-# numba reads module-level integer constants at compile time (as rotor_env.physics.kernel does)
-BL_BETA = BL.BETA
-BL_M_ROOT = BL.M_ROOT
-BL_PSI = BL.PSI
-EL_ALPHA = EL.ALPHA
-EL_MACH = EL.MACH
-ROT_STALL = ROT.STALL
-ROT_STALL_TOTAL = ROT.STALL_TOTAL
-ROT_STALL_NEG = ROT.STALL_NEG
-ROT_REVERSE = ROT.REVERSE
-ROT_ROLL = ROT.ROLL
-ROT_PITCH = ROT.PITCH
-S_N_F = S.N_F
-S_N_L = S.N_L
-S_N_T = S.N_T
-S_N_QS = S.N_QS
+        _prime_one(S.Y[i], S.T0[i] + S.NSUB[i] * dt, S.ACT[i], S.FL[i], M, W.KB[i], W.CBW[i], W.WORK[i], O.ELB[i],
+                   O.BLB[i], O.ROTB[i])
+        _observe_one(S.Y[i], M, S.ACT[i], O.ELB[i], O.BLB[i], O.ROTB[i], OP, O.OBS[i])

@@ -20,7 +20,8 @@ from gymnasium import spaces
 
 from ..config import ConfigError, Preset, load_preset
 from ..physics.atmosphere import isa
-from ..physics.kernel import N_WORK, S
+from ..physics.kernel import work_shape
+from ..physics.layout import flight as F
 from ..physics.loads import BL, EL, ROT
 from ..sim import trim_cache as cache
 from ..sim.pilot import DEFAULT_GAIN, DEFAULT_MAX_STEP_RAD, control_update
@@ -294,13 +295,10 @@ def _preload(cfg: EnvConfig) -> None:
                 _trim_point(cfg, m, a, float(v), load_only=True)
 
 
-def _pack_flight(sc: np.ndarray, qg: np.ndarray, template: Simulator, speed_m_s: float, rho: float, a: float,
-                 x: np.ndarray, gust_m_s: float = 0.0) -> None:
-    """The flight-dependent packed parameters of one rotor (rotor_env.sim.simulator.pack_flight on a copy of the
-    template's scalars) and its generalised weight per unit gravity."""
-    sc[:] = template.P[0]
-    pack_flight(sc, speed_m_s, rho, a, x, template.P[0][S.G_NORMAL] != 0.0, gust_up_m_s=gust_m_s)
-    qg[:] = template.P[9]
+def _pack_flight(fl: np.ndarray, template: Simulator, speed_m_s: float, rho: float, a: float, x: np.ndarray,
+                 gust_m_s: float = 0.0) -> None:
+    """One rotor's flight record (rotor_env.sim.simulator.pack_flight, with the template's tip speed and gravity)."""
+    pack_flight(fl, template.tip_speed_m_s, speed_m_s, rho, a, x, template.gravity, gust_up_m_s=gust_m_s)
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -327,13 +325,13 @@ class RotorBatch:
         cfg, n = self.cfg, self.n
         tpl = _template(cfg)
         self.tpl = tpl
-        self.PS, _, _ = K.split_params(tpl.P)
+        self.model = tpl.model                  # the shared kernel parameters (rotor_env.physics.kernel.RotorModel)
+        self.actuator = tpl.actuator
         nb, ny, nel = tpl.n_blades, tpl.n_y, tpl.r_el_m.size
         self.nb = nb
         self.dt = tpl.dt
         self.omega = tpl.omega
         self.c_max = tpl.c_max
-        self.law_par = tpl._law_par.copy()
         h = cfg.preset.helicopter
         self.m_allow = h.root_moment_allow_Nm
         self.w_blades = blade_weight_N(tpl)
@@ -349,8 +347,7 @@ class RotorBatch:
             self.ACT = np.zeros((n, nb, 2))
             self.T0 = np.zeros(n)
             self.NSUB = np.zeros(n, np.int64)
-            self.SC = np.zeros((n, S.N))
-            self.QG = np.zeros((n, tpl.P[9].size))
+            self.FL = np.zeros((n, F.N))
             self.KB = np.zeros((n, 5, ny))
             self.CBW = np.zeros((n, 3, nb))
             self.ELB = np.zeros((n, nb, nel, EL.N))
@@ -373,7 +370,11 @@ class RotorBatch:
             self.RESID = np.zeros((n, 4))
             self.PILOT_EFFORT = np.zeros(n)
             self.GUST = np.zeros(n)
-        self.WORK = np.zeros((n, N_WORK, nel))
+        self.WORK = np.zeros((n, *work_shape(nb, nel)))
+        # the kernel's grouped views of the arrays above (the same memory; rebuilt after unpickling)
+        self.state = K.BatchState(self.Y, self.ACT, self.T0, self.NSUB, self.CMD, self.FL, self.STATUS)
+        self.scratch = K.BatchScratch(self.KB, self.CBW, self.WORK)
+        self.outputs = K.BatchOutputs(self.ELB, self.BLB, self.ROTB, self.ACC, self.REV, self.OBS)
         # observation parameters: scales and the stations' element pairs, weights and airfoils
         op = np.zeros(K.OP_N + 3 * len(STATIONS_R_OVER_R))
         op[K.OP_M_ALLOW_INV] = 1.0 / self.m_allow
@@ -385,12 +386,11 @@ class RotorBatch:
         op[K.OP_BOUND] = OBS_BOUND
         op[K.OP_N_STATIONS] = len(STATIONS_R_OVER_R)
         x = tpl.r_el_m / R
-        st, afs = tpl._station_af
         for s, r in enumerate(STATIONS_R_OVER_R):
             i = int(np.clip(np.searchsorted(x, r) - 1, 0, x.size - 2))
             op[K.OP_N + 3 * s] = i
             op[K.OP_N + 3 * s + 1] = (r - x[i]) / (x[i + 1] - x[i])
-            op[K.OP_N + 3 * s + 2] = afs[int(np.clip(np.searchsorted(st, r, side="right") - 1, 0, len(afs) - 1))]
+            op[K.OP_N + 3 * s + 2] = tpl.station_airfoil_index(r)
         self.OP = op
         self._all = np.ones(n, np.bool_)
         self._advance = K.advance_batch if self.parallel else K.advance_serial
@@ -401,13 +401,11 @@ class RotorBatch:
         # load the jitted kernels now (numba's on-disk cache), not in the first reset or step: a no-op call
         none = np.zeros(n, np.bool_)
         self._prime(none)
-        self._advance(none, self.Y, self.T0, self.NSUB, self.dt, cfg.n_sub, self.CMD, self.law_par, self.ACT,
-                      self.SC, self.QG, self.PS, self.KB, self.CBW, self.WORK, self.ELB, self.BLB, self.ROTB,
-                      self.ACC, self.REV, self.STATUS, self.OBS, self.OP, 1.0 / self.m_allow)
+        self._step_kernel(none)
 
     def __getstate__(self) -> dict:
         d = self.__dict__.copy()
-        for k in ("tpl", "PS", "_advance", "WORK"):
+        for k in ("tpl", "model", "actuator", "_advance", "WORK", "state", "scratch", "outputs"):
             d.pop(k, None)
         return d
 
@@ -418,11 +416,15 @@ class RotorBatch:
     # --- flight condition and controls
     def _repack(self, i: int) -> None:
         c = self.COND[i]
-        _pack_flight(self.SC[i], self.QG[i], self.tpl, c[0], c[3], c[4], self.X[i], self.GUST[i])
+        _pack_flight(self.FL[i], self.tpl, c[0], c[3], c[4], self.X[i], self.GUST[i])
 
     def _prime(self, mask: np.ndarray) -> None:
-        K.prime_batch(mask, self.Y, self.T0, self.NSUB, self.dt, self.ACT, self.SC, self.QG, self.PS, self.KB,
-                      self.CBW, self.WORK, self.ELB, self.BLB, self.ROTB, self.OBS, self.OP)
+        K.prime_batch(mask, self.dt, self.state, self.scratch, self.outputs, self.model, self.OP)
+
+    def _step_kernel(self, active: np.ndarray) -> None:
+        # one env step of the rotors with active[i] (rotor_env.envs.kernel.advance_batch / advance_serial)
+        self._advance(active, self.dt, self.cfg.n_sub, self.state, self.scratch, self.outputs, self.model,
+                      self.actuator, self.OP, 1.0 / self.m_allow)
 
     def _rotor_obs(self, idx: np.ndarray | slice) -> None:
         o = self.rotor_off + 2
@@ -530,9 +532,7 @@ class RotorBatch:
         self.CMD[:] = self.command(u)
         if cfg.scenario != "level":
             self._scenario_events(act_mask)
-        self._advance(act_mask, self.Y, self.T0, self.NSUB, self.dt, cfg.n_sub, self.CMD, self.law_par, self.ACT,
-                      self.SC, self.QG, self.PS, self.KB, self.CBW, self.WORK, self.ELB, self.BLB, self.ROTB,
-                      self.ACC, self.REV, self.STATUS, self.OBS, self.OP, 1.0 / self.m_allow)
+        self._step_kernel(act_mask)
         self.STEP += act_mask
         diverged = self.STATUS != 0
         # the pilot, once per revolution (every rotor's revolution ends on the same step of its episode)

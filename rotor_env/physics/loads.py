@@ -26,6 +26,11 @@ from numba import njit
 
 from .constants import UT_MIN_OVER_TIP
 
+# the output channel layouts (module namespaces, readable by numba: rotor_env.physics.layout)
+from .layout import blade as BL
+from .layout import element_out as EL
+from .layout import rotor as ROT
+
 __all__ = [
     "stall_flags", "STALL_RETREATING", "STALL_ANY", "STALL_NEGATIVE", "REVERSE_FLOW",
     "BL", "ROT", "EL", "periodicity",
@@ -56,59 +61,6 @@ def stall_flags(alpha: float, alpha_crit: float, alpha_crit_neg: float, u_t_over
         if alpha < alpha_crit_neg:
             f |= STALL_NEGATIVE
     return f
-
-
-class BL:
-    """Column indices of the per-blade, per-step output array ``blade`` (n_steps, n_blades, BL.N)."""
-
-    PSI = 0            # blade azimuth, rad in [0, 2π)
-    BETA = 1           # flap angle at the hinge (root slope), rad; hingeless: w_tip/(R − e)
-    W_TIP = 2          # tip flap deflection, m
-    V_TIP = 3          # tip lag deflection, m (positive against rotation)
-    PHI_TIP = 4        # tip elastic torsion, rad
-    PITCH = 5          # control pitch at 0.75R θ_0.75 + θ_1c cos ψ + θ_1s sin ψ, rad
-    M_ROOT = 6         # flapwise moment at the root: lock moment (articulated) / flexure root (hingeless), N·m
-    M_054 = 7          # flapwise moment at r/R = 0.54 (force summation), N·m
-    M_HINGE = 8        # feathering-hinge (control) moment K_pl φ(e), N·m
-    S_Z = 9            # vertical force the blade puts on the hub (aero − inertia − weight), N
-    ROLL = 10          # roll moment the blade puts on the hub, N·m
-    PITCH_M = 11       # pitch moment the blade puts on the hub, N·m
-    H = 12             # aft in-plane hub force of the blade, N
-    Y = 13             # side in-plane hub force of the blade, N
-    TORQUE = 14        # shaft torque of the blade's aerodynamic drag, N·m
-    C_B = 15           # actual lock stiffness C_b, N·m/rad
-    N = 16
-
-
-class ROT:
-    """Column indices of the per-step rotor output array ``rotor`` (n_steps, ROT.N)."""
-
-    THRUST = 0         # aerodynamic thrust along the shaft, N
-    FZ = 1             # hub vertical force incl. blade inertia and weight, N
-    H = 2
-    Y = 3
-    ROLL = 4
-    PITCH = 5
-    TORQUE = 6
-    POWER = 7          # W
-    LAMBDA0 = 8        # uniform induced inflow ratio λ_0 (total λ for the prescribed-inflow model)
-    STALL = 9          # stall_area_fraction at this step
-    STALL_TOTAL = 10
-    STALL_NEG = 11
-    REVERSE = 12
-    CT = 13
-    N = 14
-
-
-class EL:
-    """Channel indices of the per-element output array ``element`` (n_steps, n_blades, n_el, EL.N)."""
-
-    ALPHA = 0          # angle of attack, rad
-    MARGIN = 1         # stall margin α_crit(M) − α, rad
-    MACH = 2
-    UT = 3             # U_T / ΩR
-    FLAGS = 4          # stall_flags bits (as float)
-    N = 5
 
 
 def periodicity(x: np.ndarray, steps_per_rev: int) -> float:

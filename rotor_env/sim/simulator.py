@@ -22,30 +22,23 @@ from ..config import ConfigError, Preset, check_number
 from ..physics.aero import element_edges, make_fast_table
 from ..physics.airfoils import load_airfoil, pack_airfoils
 from ..physics.atmosphere import G0, isa
+from ..physics.basis import RitzBasis, basis_flap_frequencies, build_basis
 from ..physics.inflow import glauert_uniform_inflow, inflow_model_code
 from ..physics.kernel import (
     CRIT_DMACH,
-    E_AC_AFT,
-    E_AF,
-    E_AREA,
-    E_CHORD,
-    E_DR,
-    E_N,
-    E_R,
-    E_SWEEP_COS,
-    E_SWEEP_SIN,
-    E_TWIST,
     LAW_HOLD,
     LAW_SECTOR,
-    N_WORK,
-    RitzBasis,
-    S,
-    basis_flap_frequencies,
-    build_basis,
+    ActuatorParams,
+    RotorModel,
+    SectorLawParams,
     rk4_advance,
     rotor_eval,
     state_size,
+    work_shape,
 )
+from ..physics.layout import element as E
+from ..physics.layout import flight as F
+from ..physics.layout import model as K
 from ..physics.loads import BL, EL, ROT, periodicity
 from ..physics.locks import lock_model_code, sector_law_params
 from ..physics.structure import build_fe_model, interpolation_matrix
@@ -73,23 +66,22 @@ def _finite(name: str, v: float, lo: float, hi: float) -> float:
     return check_number(name, v, lo, hi)
 
 
-def pack_flight(sc: np.ndarray, speed_m_s: float, density_kg_m3: float, speed_of_sound_m_s: float,
-                controls: Sequence[float], gravity: bool, gust_up_m_s: float = 0.0) -> None:
-    """Write the flight-dependent entries of a rotor's packed scalars ``sc`` (rotor_env.physics.kernel.S,
-    with S.OMEGA and S.RADIUS already set): density, speed of sound, the controls (θ_0.75, θ_1c, θ_1s, α_s
-    in rad), the in-plane speed and advance ratios, and the normal gravity g cos α_s (0 without gravity).
-    ``gust_up_m_s`` adds an upward gust to the through-flow μ_z (the environment's gust scenario). The one
-    place this packing is done: the simulator's constructor, :meth:`Simulator.set_controls` (trim, pilot)
-    and the environment's batched rotors (rotor_env.envs.rotor_sles) all call it."""
+def pack_flight(fl: np.ndarray, tip_speed_m_s: float, speed_m_s: float, density_kg_m3: float,
+                speed_of_sound_m_s: float, controls: Sequence[float], gravity: bool, gust_up_m_s: float = 0.0) -> None:
+    """Write a rotor's flight record ``fl`` (layout rotor_env.physics.layout.flight): density, speed of sound, the
+    controls (θ_0.75, θ_1c, θ_1s, α_s in rad), the in-plane speed and advance ratios at the tip speed ΩR, and the
+    normal gravity g cos α_s (0 without gravity). ``gust_up_m_s`` adds an upward gust to the through-flow μ_z
+    (the environment's gust scenario). The one place this packing is done: the simulator's constructor,
+    :meth:`Simulator.set_controls` (trim, pilot) and the environment's batched rotors (rotor_env.envs) call it."""
     th75, th1c, th1s, a_s = (float(c) for c in controls)
-    tip = sc[S.OMEGA] * sc[S.RADIUS]
-    sc[S.RHO], sc[S.A_SOUND] = density_kg_m3, speed_of_sound_m_s
-    sc[S.V_INPLANE] = speed_m_s * math.cos(a_s)
-    sc[S.MU] = speed_m_s * math.cos(a_s) / tip
-    sc[S.MU_Z] = (-speed_m_s * math.sin(a_s) - gust_up_m_s * math.cos(a_s)) / tip
-    sc[S.THETA75], sc[S.THETA1C], sc[S.THETA1S] = th75, th1c, th1s
-    # the kernel multiplies the generalised weight per unit gravity (P[9]) by G_NORMAL
-    sc[S.G_NORMAL] = G0 * math.cos(a_s) if gravity else 0.0
+    tip = tip_speed_m_s
+    fl[F.RHO], fl[F.A_SOUND] = density_kg_m3, speed_of_sound_m_s
+    fl[F.V_INPLANE] = speed_m_s * math.cos(a_s)
+    fl[F.MU] = speed_m_s * math.cos(a_s) / tip
+    fl[F.MU_Z] = (-speed_m_s * math.sin(a_s) - gust_up_m_s * math.cos(a_s)) / tip
+    fl[F.THETA75], fl[F.THETA1C], fl[F.THETA1S] = th75, th1c, th1s
+    # the kernel multiplies the generalised weight per unit gravity (RotorModel.weight_per_g) by G_NORMAL
+    fl[F.G_NORMAL] = G0 * math.cos(a_s) if gravity else 0.0
 
 
 @dataclass(frozen=True)
@@ -134,6 +126,19 @@ class FlightCondition:
         guess = first_guess_controls(preset, speed_m_s)
         guess.update({k: v for k, v in controls.items() if v is not None})
         return cls(speed_m_s=speed_m_s, density_kg_m3=rho, speed_of_sound_m_s=a, **guess)
+
+
+def modal_mass_integrals(r_s: np.ndarray, m_ds: np.ndarray, phi_w_s: np.ndarray, r_054: float) -> dict:
+    """The force summation's mass integrals over the structural quadrature (points r_s m, masses m_ds kg, flap
+    shapes phi_w_s (n_s, n_f)): ``mass_moments`` (Σ m, Σ m r, both over r > r_054) and ``modal_mass`` (4, n_f):
+    A_k = Σ m φ_k, B_k = Σ m r φ_k and both over r > r_054. The inertia and weight sums of the recorded loads are
+    linear in q and q̈, so these replace a sum over the points per blade and evaluation (RotorModel)."""
+    beyond = r_s > r_054
+    mv = m_ds[:, None] * phi_w_s
+    mass_moments = np.array([m_ds.sum(), (m_ds * r_s).sum(), m_ds[beyond].sum(), (m_ds * r_s)[beyond].sum()])
+    mvr = mv * r_s[:, None]
+    modal_mass = np.stack([mv.sum(0), mvr.sum(0), mv[beyond].sum(0), mvr[beyond].sum(0)])
+    return {"mass_moments": np.ascontiguousarray(mass_moments), "modal_mass": np.ascontiguousarray(modal_mass)}
 
 
 def _interp_stations(preset: Preset, values: Sequence[float], r_over_R: np.ndarray) -> np.ndarray:
@@ -322,12 +327,12 @@ class Simulator:
         self._station_af = (st, [names.index(a) for a in bl.airfoil])
         ft = make_fast_table(packed)
         tw75 = float(_interp_stations(preset, bl.twist_deg, np.array([0.75]))[0])
-        el = np.zeros((n_elements, E_N))
-        el[:, E_R], el[:, E_DR] = r_el, dr
-        el[:, E_CHORD] = _interp_stations(preset, bl.chord_m, x)
-        el[:, E_TWIST] = np.radians(_interp_stations(preset, bl.twist_deg, x) - tw75)
-        el[:, E_AF] = i_af
-        el[:, E_AREA] = r_el * dr
+        el = np.zeros((n_elements, E.N))
+        el[:, E.R], el[:, E.DR] = r_el, dr
+        el[:, E.CHORD] = _interp_stations(preset, bl.chord_m, x)
+        el[:, E.TWIST] = np.radians(_interp_stations(preset, bl.twist_deg, x) - tw75)
+        el[:, E.AF] = i_af
+        el[:, E.AREA] = r_el * dr
         # swept tip (seed 000 sec. 5.3, Version II variant): elements whose mid-point lies at or outboard of
         # blade.tip_sweep_start_r_over_R see the sweep Λ = blade.tip_sweep_deg (rotor_eval: simple sweep
         # theory). The quarter-chord line leaves the straight feathering axis at r_s, so the aerodynamic
@@ -335,9 +340,9 @@ class Simulator:
         lam_sw = math.radians(bl.tip_sweep_deg)
         r_sw = bl.tip_sweep_start_r_over_R * R
         swept = (x >= bl.tip_sweep_start_r_over_R) & (lam_sw > 0.0)
-        el[:, E_SWEEP_COS] = np.where(swept, math.cos(lam_sw), 1.0)
-        el[:, E_SWEEP_SIN] = np.where(swept, math.sin(lam_sw), 0.0)
-        el[:, E_AC_AFT] = np.where(swept, (r_el - r_sw) * math.tan(lam_sw), 0.0)
+        el[:, E.SWEEP_COS] = np.where(swept, math.cos(lam_sw), 1.0)
+        el[:, E.SWEEP_SIN] = np.where(swept, math.sin(lam_sw), 0.0)
+        el[:, E.AC_AFT] = np.where(swept, (r_el - r_sw) * math.tan(lam_sw), 0.0)
         if np.any(swept) and lift_mode == "linear":
             raise ConfigError(f"lift_mode = 'linear' does not model the swept tip (blade.tip_sweep_deg = "
                               f"{bl.tip_sweep_deg:g}): use lift_mode='table' or a preset without sweep")
@@ -367,38 +372,45 @@ class Simulator:
         dmat = np.diag(2.0 * structural_damping * omega_n)
         dmat[lcols, lcols] += rot.lag_damper_Nms_per_rad * np.outer(bs.h_lag, bs.h_lag)
 
-        sc = np.zeros(S.N)
-        sc[S.OMEGA], sc[S.RADIUS] = om, R
-        self._gravity = bool(gravity)
-        pack_flight(sc, flight.speed_m_s, flight.density_kg_m3, flight.speed_of_sound_m_s, flight.controls(),
-                    self._gravity)
-        self.mu, self.mu_z = float(sc[S.MU]), float(sc[S.MU_Z])
-        sc[S.N_BLADES], sc[S.INFLOW], sc[S.LOCK] = nb, infl, lock_code
-        sc[S.BETA_REF], sc[S.C_MAX] = self.beta_ref_rad, max(self.c_max, 1e-9)
-        sc[S.TAU_BLEED] = lk.bleed_time_constant_s
-        sc[S.LIFT_MODE] = 1.0 if lift_mode == "linear" else 0.0
-        sc[S.LIFT_SLOPE], sc[S.CD0], sc[S.TIP_LOSS] = lift_slope, cd0, 1.0 if tip_loss else 0.0
-        sc[S.E], sc[S.K_PITCH] = e, rot.pitch_link_stiffness_Nm_per_rad
-        sc[S.N_F], sc[S.N_L], sc[S.N_T] = nf, nl, nt
-        sc[S.R054] = 0.54 * R
-        sc[S.HINGED] = 1.0 if rot.hub_type == "articulated" else 0.0
-        sc[S.MAX_DEFL] = 0.5 * R
-        sc[S.N_QS] = bs.n_qs
+        const = np.zeros(K.N)
+        const[K.OMEGA], const[K.RADIUS] = om, R
+        const[K.N_BLADES], const[K.INFLOW], const[K.LOCK] = nb, infl, lock_code
+        const[K.BETA_REF], const[K.C_MAX] = self.beta_ref_rad, max(self.c_max, 1e-9)
+        const[K.TAU_BLEED] = lk.bleed_time_constant_s
+        const[K.LIFT_MODE] = 1.0 if lift_mode == "linear" else 0.0
+        const[K.LIFT_SLOPE], const[K.CD0], const[K.TIP_LOSS] = lift_slope, cd0, 1.0 if tip_loss else 0.0
+        const[K.E], const[K.K_PITCH] = e, rot.pitch_link_stiffness_Nm_per_rad
+        const[K.N_F], const[K.N_L], const[K.N_T] = nf, nl, nt
+        const[K.R054] = 0.54 * R
+        const[K.HINGED] = 1.0 if rot.hub_type == "articulated" else 0.0
+        const[K.MAX_DEFL] = 0.5 * R
+        const[K.N_QS] = bs.n_qs
+        self.tip_speed_m_s = om * R
+        self.gravity = bool(gravity)
+        self.fl = np.zeros(F.N)
+        pack_flight(self.fl, self.tip_speed_m_s, flight.speed_m_s, flight.density_kg_m3, flight.speed_of_sound_m_s,
+                    flight.controls(), self.gravity)
+        self.mu, self.mu_z = float(self.fl[F.MU]), float(self.fl[F.MU_Z])
 
         def c(a):
             return np.ascontiguousarray(a, dtype=np.float64)
 
         # mode shapes at the elements stored (n_modes, n_el): rows contiguous over the elements
-        self.P = (c(sc), c(el), c(phw.T), c(phws.T), c(phv.T), c(pht.T), c(bs.omega2), c(bs.g), c(dmat), c(qgrav1),
-                  c(ft.tab), c([ft.alpha0_rad, ft.inv_dalpha, ft.inv_dmach]), c(packed.mach), c(crit), c(crit_neg),
-                  c(rs), c(ms), c(phw_s),
-                  c(rows(R, "flap")[0] @ sh[:, fcols]), c(rows(R, "lag")[0] @ sh[:, lcols]),
-                  c(rows(R, "torsion")[0] @ sh[:, tcols]), c(rows(e, "torsion")[0] @ sh[:, tcols]),
-                  c(rows(0.54 * R, "flap")[0] @ sh[:, fcols]))
+        self.model = RotorModel(
+            const=c(const), el=c(el), phi_w=c(phw.T), phi_w_slope=c(phws.T), phi_v=c(phv.T), phi_t=c(pht.T),
+            omega2=c(bs.omega2), g_root=c(bs.g), damping=c(dmat), weight_per_g=c(qgrav1), af_table=c(ft.tab),
+            af_grid=c([ft.alpha0_rad, ft.inv_dalpha, ft.inv_dmach]), alpha_crit=c(crit), alpha_crit_neg=c(crit_neg),
+            r_s=c(rs), m_ds=c(ms), phi_w_s=c(phw_s), phi_w_tip=c(rows(R, "flap")[0] @ sh[:, fcols]),
+            phi_v_tip=c(rows(R, "lag")[0] @ sh[:, lcols]), phi_t_tip=c(rows(R, "torsion")[0] @ sh[:, tcols]),
+            phi_t_root=c(rows(e, "torsion")[0] @ sh[:, tcols]), phi_w_054=c(rows(0.54 * R, "flap")[0] @ sh[:, fcols]),
+            **modal_mass_integrals(rs, ms, phw_s, 0.54 * R))
         self.n_q = bs.n_q
         self.n_y = state_size(nb, self.n_q)
-        lp = sector_law_params(preset, self.c_max, om)
-        self._law_par = np.array(list(lp) + [0.0, lk.rate_limit_Nm_per_rad_per_s, lk.lag_time_constant_s])
+        level, start, end, ramp, fade = sector_law_params(preset, self.c_max, om)
+        #: the preset's sector law at C_max, switched on at t = 0 (Simulator.run moves the switch-on time)
+        self.sector_law = SectorLawParams(float(level), float(start), float(end), float(ramp), float(fade), 0.0)
+        #: the lock actuator between command and blade (preset data)
+        self.actuator = ActuatorParams(float(lk.rate_limit_Nm_per_rad_per_s), float(lk.lag_time_constant_s))
         if infl == 0:
             self._lam0_init = float(prescribed_inflow)
         else:
@@ -429,10 +441,14 @@ class Simulator:
         """
         alpha = res.alpha_at(r_over_R, EL.ALPHA)
         mach = res.alpha_at(r_over_R, EL.MACH)
-        st, afs = self._station_af
-        i_af = afs[int(np.clip(np.searchsorted(st, r_over_R, side="right") - 1, 0, len(afs) - 1))]
-        crit = np.interp(mach, self._crit_mach, self._crit[i_af])
+        crit = np.interp(mach, self._crit_mach, self._crit[self.station_airfoil_index(r_over_R)])
         return alpha, crit - alpha
+
+    def station_airfoil_index(self, r_over_R: float) -> int:
+        """Index (into the packed tables) of the airfoil AT a radial station: the preset's station at or inboard
+        of it, the same rule as the elements'."""
+        st, afs = self._station_af
+        return afs[int(np.clip(np.searchsorted(st, r_over_R, side="right") - 1, 0, len(afs) - 1))]
 
     def reset(self, static_init: bool = True) -> None:
         """Back to t = 0 with the quasi-static blade state (mean deflection under the mean loads)."""
@@ -448,15 +464,13 @@ class Simulator:
         the start-up transient (the lightly damped lag mode would otherwise ring for many revolutions)."""
         nq, stride, nb = self.n_q, 2 * self.n_q + 1, self.n_blades
         dy = np.empty(self.n_y)
-        d_el, d_bl, d_rot = np.empty((1, 1, EL.N)), np.empty((1, BL.N)), np.empty(ROT.N)
         cb = np.zeros(nb)
-        work = np.empty((N_WORK, self.r_el_m.size))
+        work = np.empty(work_shape(nb, self.r_el_m.size))
         k = np.maximum(self.basis.omega2, 1e-6 * self.omega ** 2)
         for _ in range(n_iter):
             acc = np.zeros(nq)
             for i in range(n_psi):
-                rotor_eval(self.y, 2 * math.pi * i / (n_psi * self.omega), cb, self.P, dy, False, d_el, d_bl, d_rot,
-                           work)
+                rotor_eval(self.y, 2 * math.pi * i / (n_psi * self.omega), cb, self.fl, self.model, dy, work)
                 for b in range(nb):
                     acc += dy[b * stride + nq:b * stride + 2 * nq]
             dq = acc / (n_psi * nb) / k
@@ -482,9 +496,9 @@ class Simulator:
         f = self.flight
         self.flight = FlightCondition(f.speed_m_s, f.density_kg_m3, f.speed_of_sound_m_s, collective_rad,
                                       cyclic_lateral_rad, cyclic_longitudinal_rad, shaft_pitch_rad)
-        sc = self.P[0]
-        pack_flight(sc, f.speed_m_s, f.density_kg_m3, f.speed_of_sound_m_s, self.flight.controls(), self._gravity)
-        self.mu, self.mu_z = float(sc[S.MU]), float(sc[S.MU_Z])
+        pack_flight(self.fl, self.tip_speed_m_s, f.speed_m_s, f.density_kg_m3, f.speed_of_sound_m_s,
+                    self.flight.controls(), self.gravity)
+        self.mu, self.mu_z = float(self.fl[F.MU]), float(self.fl[F.MU_Z])
 
     def set_lock_stiffness(self, c_Nm_per_rad: np.ndarray | float) -> None:
         """Set the actuator state (command and C_b) of every blade at once, N·m/rad (tests, warm starts)."""
@@ -498,13 +512,13 @@ class Simulator:
         return (np.empty((n, self.n_blades, self.r_el_m.size, EL.N)), np.empty((n, self.n_blades, BL.N)),
                 np.empty((n, ROT.N)))
 
-    def _advance(self, n_steps: int, law: int, c_hold: np.ndarray, law_par: np.ndarray, record: bool = True
+    def _advance(self, n_steps: int, law: int, c_hold: np.ndarray, sector: SectorLawParams, record: bool = True
                  ) -> SimResult:
         n_rec = n_steps if record else 1
         out_el, out_bl, out_rot = self._alloc(n_rec)
         t0 = self.t
-        done, status = rk4_advance(self.y, t0, self.dt, n_steps, law, c_hold, law_par, self.act, self.P,
-                                   out_el, out_bl, out_rot, record)
+        done, status = rk4_advance(self.y, t0, self.dt, n_steps, law, c_hold, sector, self.actuator, self.act,
+                                   self.fl, self.model, out_el, out_bl, out_rot, record)
         self.t = t0 + done * self.dt
         if status != 0:
             why = "the state became non-finite" if status == 1 else "a tip deflection exceeded 0.5 R"
@@ -529,7 +543,7 @@ class Simulator:
             raise ValueError("stiffness_cmd_per_blade must be finite and >= 0 N·m/rad")
         if isinstance(n_steps, bool) or int(n_steps) != n_steps or n_steps < 1:
             raise ValueError(f"n_steps = {n_steps!r} must be a positive integer")
-        return self._advance(int(n_steps), LAW_HOLD, np.ascontiguousarray(c), self._law_par, record)
+        return self._advance(int(n_steps), LAW_HOLD, np.ascontiguousarray(c), self.sector_law, record)
 
     def run(self, law: str = "hinged", n_revs: int = 20, stiffness_Nm_per_rad: float | None = None,
             record: bool = True) -> SimResult:
@@ -549,14 +563,11 @@ class Simulator:
         if level > self.c_max:
             self._check_step_stability(level, "stiffness_Nm_per_rad", level)
         n = int(n_revs) * self.steps_per_rev
-        par = self._law_par.copy()
+        par = self.sector_law
         active = True
         if law == "sector":
-            par[0] = level
-            par[5] = self.t
             active = self.flight.speed_m_s * 3.6 >= self.preset.sector_law.switch_on_speed_kmh
-            if not active:
-                par[0] = 0.0
+            par = par._replace(level_Nm_per_rad=float(level) if active else 0.0, switch_on_time_s=float(self.t))
             res = self._advance(n, LAW_SECTOR, np.zeros(self.n_blades), par, record)
         else:
             c = np.full(self.n_blades, 0.0 if law == "hinged" else level)

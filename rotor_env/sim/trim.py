@@ -211,7 +211,7 @@ def trim_targets(preset: Preset, speed_m_s: float) -> TrimTargets:
 
 def blade_weight_N(sim: Simulator) -> float:
     """Weight of all blades outboard of the hinge as the simulator's gravity model sees it, N."""
-    return float(sim.n_blades * np.sum(sim.P[16]) * G0)
+    return float(sim.n_blades * np.sum(sim.model.m_ds) * G0)
 
 
 def wind_axis_loads(rotor_mean: np.ndarray, shaft_pitch_rad: float, blade_weight: float) -> np.ndarray:

@@ -251,7 +251,7 @@ def test_kernel_matches_simulator_step():
     e.reset(seed=0, options={"speed_kmh": 320.0})
     b = e._b
     sim = Simulator(e.cfg.preset, _template(e.cfg).flight, lock_model=e.cfg.lock_model)
-    sim.P = tuple(b.SC[0].copy() if k == 0 else b.QG[0].copy() if k == 9 else v for k, v in enumerate(sim.P))
+    sim.fl[:] = b.FL[0]        # the env rotor's flight record (controls as the env packed them)
     sim.set_state({"y": b.Y[0], "act": b.ACT[0], "t": b.T0[0]})
     cmd = np.array([0.0, 0.25, 0.5, 0.75, 1.0])
     for _ in range(10):

@@ -20,7 +20,8 @@ import pytest
 
 from rotor_env.config import load_preset
 from rotor_env.physics.aero import atan2_fast, prandtl_tip_loss
-from rotor_env.physics.kernel import E_AC_AFT, E_SWEEP_COS, E_SWEEP_SIN, N_WORK, rotor_eval
+from rotor_env.physics.kernel import record_loads, rotor_eval, work_shape
+from rotor_env.physics.layout import element as E
 from rotor_env.physics.loads import BL, EL, ROT
 from rotor_env.physics.reference_numpy import reference_rotor, rotor_rhs_numpy
 from rotor_env.sim.simulator import FlightCondition, Simulator
@@ -58,26 +59,41 @@ def test_tip_loss_through_atan2_matches_the_acos_formula():
     assert prandtl_tip_loss(1.0, 5.0, 0.05) == 0.0
 
 
-def _eval(sim, work_rows, y=None, t=None):
+def _eval(sim, y=None, t=None):
     nb, ne = sim.n_blades, sim.r_el_m.size
     dy = np.empty(sim.n_y)
     oe, ob, orr = np.empty((nb, ne, EL.N)), np.empty((nb, BL.N)), np.empty(ROT.N)
-    rotor_eval(sim.y if y is None else y, sim.t if t is None else t, sim.act[:, 1].copy(), sim.P, dy, True,
-               oe, ob, orr, np.zeros((work_rows, ne)))
+    y = sim.y if y is None else y
+    t = sim.t if t is None else t
+    cb = sim.act[:, 1].copy()
+    work = np.zeros(work_shape(nb, ne))
+    rotor_eval(y, t, cb, sim.fl, sim.model, dy, work)
+    record_loads(y, t, cb, sim.fl, sim.model, dy, oe, ob, orr, work)
     return dy, oe, ob, orr
 
 
 @pytest.mark.parametrize("preset", ["mi8_v1", "hingeless_6blade"])
-def test_modal_integral_loads_equal_the_direct_quadrature_sum(preset):
+def test_modal_integrals_equal_the_direct_quadrature_sums(preset):
+    """The recorded loads' inertia sums use the model's modal integrals A_k = Σ m φ_k, B_k = Σ m r φ_k (and beyond
+    0.54 R; rotor_env.sim.simulator.modal_mass_integrals); here each is summed again point by point over the
+    structural quadrature in plain Python (tolerance: summation order, 1e-13 relative)."""
     p = load_preset(preset)
     sim = Simulator(p, FlightCondition.level(p, 330 / 3.6))
-    sim.run("sector" if preset == "mi8_v1" else "hinged", 1)
-    direct = _eval(sim, 17)           # without rows 17-20: the per-point sum
-    fast = _eval(sim, N_WORK)
-    assert np.array_equal(direct[0], fast[0]) and np.array_equal(direct[1], fast[1])
-    scale = np.abs(direct[2]).max(axis=0) + 1e-300
-    assert np.max(np.abs(direct[2] - fast[2]) / scale) < 1e-12
-    assert np.max(np.abs(direct[3] - fast[3]) / (np.abs(direct[3]) + 1e-30)) < 1e-12
+    m = sim.model
+    r054 = 0.54 * p.rotor.radius_m
+    n_f = m.phi_w_s.shape[1]
+    ref = np.zeros((4, n_f))
+    for i, (r, dm) in enumerate(zip(m.r_s, m.m_ds, strict=True)):
+        for k in range(n_f):
+            ref[0, k] += dm * m.phi_w_s[i, k]
+            ref[1, k] += dm * r * m.phi_w_s[i, k]
+            if r > r054:
+                ref[2, k] += dm * m.phi_w_s[i, k]
+                ref[3, k] += dm * r * m.phi_w_s[i, k]
+    np.testing.assert_allclose(m.modal_mass, ref, rtol=1e-13, atol=1e-13 * np.abs(ref).max())
+    total = sum(m.m_ds)
+    assert m.mass_moments[0] == pytest.approx(total, rel=1e-14)
+    assert m.mass_moments[2] == pytest.approx(sum(dm for r, dm in zip(m.r_s, m.m_ds, strict=True) if r > r054), rel=1e-14)
 
 
 def _swept(p, sweep_deg):
@@ -87,8 +103,8 @@ def _swept(p, sweep_deg):
 def test_zero_sweep_leaves_every_element_straight_and_the_kernel_matches_the_reference():
     p = _swept(load_preset("mi8_v2_stiff_swept"), 0.0)
     sim = Simulator(p, FlightCondition.level(p, 330 / 3.6))
-    el = sim.P[1]
-    assert np.all(el[:, E_SWEEP_COS] == 1.0) and np.all(el[:, E_SWEEP_SIN] == 0.0) and np.all(el[:, E_AC_AFT] == 0.0)
+    el = sim.model.el
+    assert np.all(el[:, E.SWEEP_COS] == 1.0) and np.all(el[:, E.SWEEP_SIN] == 0.0) and np.all(el[:, E.AC_AFT] == 0.0)
     assert not np.any(sim.swept_elements)
     ref = reference_rotor(sim)
     rng = np.random.default_rng(5)
@@ -96,7 +112,7 @@ def test_zero_sweep_leaves_every_element_straight_and_the_kernel_matches_the_ref
         y = sim.y + rng.normal(size=sim.n_y) * np.maximum(np.abs(sim.y), 1e-3) * 0.5
         y[-1] = abs(y[-1])
         t = rng.uniform(0.0, 1.0)
-        a = _eval(sim, N_WORK, y, t)[0]
+        a = _eval(sim, y, t)[0]
         b = rotor_rhs_numpy(y, t, sim.act[:, 1].copy(), ref)
         assert np.max(np.abs(a - b) / np.maximum(np.abs(b), 1e-9 * np.abs(b).max())) < 1e-10
 
@@ -113,7 +129,7 @@ def test_swept_tip_lowers_the_advancing_tip_normal_mach_by_cos_sweep():
     # the same state in both (the straight rotor's, at rest elastically), blade 0 at ψ = 90° and ψ = 0
     y = sims[0.0].y.copy()
     for psi, check in ((0.5 * math.pi, "cos"), (0.0, "radial")):
-        out = {s: _eval(sim, N_WORK, y, psi / om) for s, sim in sims.items()}
+        out = {s: _eval(sim, y, psi / om) for s, sim in sims.items()}
         e0, e1 = out[0.0][1][0], out[p.blade.tip_sweep_deg][1][0]
         # inboard of the sweep: bit for bit the same
         assert np.array_equal(e0[~sw], e1[~sw])
@@ -162,19 +178,31 @@ def test_linear_lift_with_a_swept_tip_is_a_clear_error():
 @pytest.mark.slow
 def test_kernel_has_no_reference_count_operations_left():
     """Speed guard, not physics: numba's reference-count pruning must remove every NRT incref/decref of the
-    kernel's ~30 array arguments (they were ~1/4 of an evaluation when a branch-assigned view or an array
-    passed to a non-inlined call defeated it). Compiles a fresh copy (inspection of cached code is off)."""
+    kernels' array arguments (they were ~1/4 of an evaluation when a branch-assigned view or an array passed to a
+    non-inlined call defeated it, and 20-50 % with helpers called per blade: see the phases' note in
+    rotor_env/physics/kernel.py). Compiles fresh copies (inspection of cached code is off)."""
     from numba import njit
 
     import rotor_env.physics.kernel as bd
 
     p = load_preset("mi8_v1")
     sim = Simulator(p, FlightCondition.level(p, 330 / 3.6))
-    f = njit(bd.rotor_eval.py_func, fastmath=bd._FASTMATH, error_model="numpy")
     nb, ne = sim.n_blades, sim.r_el_m.size
-    f(sim.y, 0.0, np.zeros(nb), sim.P, np.empty(sim.n_y), True, np.empty((nb, ne, EL.N)), np.empty((nb, BL.N)),
-      np.empty(ROT.N), np.zeros((N_WORK, ne)))
-    ll = list(f.inspect_llvm().values())[0]
-    i = ll.find("define")
-    body = ll[i:ll.find("\ndefine", i + 10)]
-    assert body.count("@NRT_incref") == 0 and body.count("@NRT_decref") == 0
+    work = np.zeros(work_shape(nb, ne))
+    dy = np.empty(sim.n_y)
+    for name, args in (("rotor_eval", (sim.y, 0.0, np.zeros(nb), sim.fl, sim.model, dy, work)),
+                       ("record_loads", (sim.y, 0.0, np.zeros(nb), sim.fl, sim.model, dy, np.empty((nb, ne, EL.N)),
+                                         np.empty((nb, BL.N)), np.empty(ROT.N), work))):
+        f = njit(getattr(bd, name).py_func, fastmath=bd._FASTMATH, error_model="numpy")
+        f(*args)
+        ll = list(f.inspect_llvm().values())[0]
+        # the kernel's own definition (the module also holds its callees)
+        i = next(k for k, line in enumerate(ll.split("\n")) if line.startswith("define") and name in line)
+        lines = ll.split("\n")[i:]
+        body = "\n".join(lines[:next(k for k, line in enumerate(lines) if line == "}") + 1])
+        # rotor_eval keeps 9 pairs (measured; the lock and structure phases' arrays, which numba's pruning does not
+        # pair): once per evaluation, not per blade or element; the benchmark is within 2 % of the single-function
+        # kernel (docs/simulator.md). More than 9 means a new per-blade or per-element reference operation.
+        allowed = 9 if name == "rotor_eval" else 0
+        assert body.count("@NRT_incref") <= allowed and body.count("@NRT_decref") <= allowed, \
+            (name, body.count("@NRT_incref"), body.count("@NRT_decref"))

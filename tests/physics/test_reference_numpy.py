@@ -43,7 +43,7 @@ def test_jitted_rhs_matches_numpy_reference_on_random_states(preset, kw):
         y[-1] = abs(y[-1])
         cb = rng.uniform(0.0, 1.2 * sim.c_max, size=sim.n_blades)
         t = rng.uniform(0.0, 1.0)
-        a = rotor_rhs(y, t, cb, sim.P)
+        a = rotor_rhs(y, t, cb, sim.fl, sim.model)
         b = rotor_rhs_numpy(y, t, cb, ref)
         # relative 1e-10, per block scale (accelerations, rates, lock-moment rates, inflow)
         assert _rel_err(a, b) < 1e-10, k

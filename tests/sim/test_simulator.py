@@ -217,12 +217,12 @@ def test_batched_kernel_equals_one_rotor_at_a_time(mi8):
         s.reset()
     Y = np.stack([s.y for s in sims])
     ACT = np.stack([s.act for s in sims])
-    SC = np.stack([s.P[0] for s in sims])
+    FL = np.stack([s.fl for s in sims])
     out_el = np.empty((2, n, 5, 20, 5))
     out_bl = np.empty((2, n, 5, 16))
     out_rot = np.empty((2, n, 14))
-    st = rk4_advance_batch(Y, np.zeros(2), sims[0].dt, n, LAW_HOLD, cmd, sims[0]._law_par, ACT, sims[0].P, SC,
-                           out_el, out_bl, out_rot, True)
+    st = rk4_advance_batch(Y, np.zeros(2), sims[0].dt, n, LAW_HOLD, cmd, sims[0].sector_law, sims[0].actuator, ACT,
+                           FL, sims[0].model, out_el, out_bl, out_rot, True)
     assert np.all(st[:, 0] == n) and np.all(st[:, 1] == 0)
     for k in range(2):
         np.testing.assert_array_equal(out_bl[k], ref[k].blade)

@@ -91,7 +91,7 @@ def _fe_flap(p, c):
 def test_basis_frequencies_match_full_eigen_analysis(c):
     """At any fixed C the reduced model diag(ω²) + C g gᵀ reproduces the FE flap frequencies (F0-F2)
     within 1 % (physics.md: 'at any fixed C, the basis's frequencies match the full eigen-analysis')."""
-    from rotor_env.physics.kernel import basis_flap_frequencies
+    from rotor_env.physics.basis import basis_flap_frequencies
     p = load_preset("mi8_v1")
     sim = Simulator(p, FlightCondition(speed_m_s=0.0, density_kg_m3=0.0))
     res, idx = _fe_flap(p, c)
@@ -131,7 +131,7 @@ def test_free_decay_rings_at_eigen_frequency(c, mode):
     bs = sim.basis
     q0 = bs.shapes.T @ bs.model.mass @ phi          # M-orthogonal projection onto the basis
     q0[bs.n_f - bs.n_qs:bs.n_f] = 0.0               # the quasi-static vector is not a state
-    scale = 0.01 / abs(sim.P[18] @ q0[:bs.n_f])     # 1 cm tip deflection
+    scale = 0.01 / abs(sim.model.phi_w_tip @ q0[:bs.n_f])     # 1 cm tip deflection
     stride = 2 * sim.n_q + 1
     for b in range(sim.n_blades):
         sim.y[b * stride:b * stride + sim.n_q] = q0 * scale

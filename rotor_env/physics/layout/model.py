@@ -1,0 +1,25 @@
+"""The model scalars ``RotorModel.const`` (float64, length N): preset, lock model and discretisation, shared by
+every rotor of one preset (codes as floats; counts are whole numbers)."""
+
+OMEGA = 0          # rotor speed Ω, rad/s
+RADIUS = 1         # R, m
+N_BLADES = 2
+INFLOW = 3         # inflow model code (rotor_env.physics.inflow)
+LOCK = 4           # 0 spring, 1 hydraulic (rotor_env.physics.locks)
+BETA_REF = 5       # spring reference angle, rad
+C_MAX = 6          # lock C_max, N·m/rad (hydraulic bleed law)
+TAU_BLEED = 7      # s
+LIFT_MODE = 8      # 0 tables, 1 linear lift
+LIFT_SLOPE = 9     # a, per rad (linear lift)
+CD0 = 10           # c_d0 (linear lift)
+TIP_LOSS = 11      # 1 Prandtl tip loss on, 0 off
+E = 12             # hinge offset / clamp radius, m
+K_PITCH = 13       # pitch-link stiffness, N·m/rad
+N_F = 14           # flap basis vectors
+N_L = 15           # lag basis vectors
+N_T = 16           # torsion basis vectors
+R054 = 17          # radius of the mid-span moment station, m
+HINGED = 18        # 1 articulated, 0 hingeless
+MAX_DEFL = 19      # divergence bound on |w_tip|, |v_tip| (m)
+N_QS = 20          # quasi-static flap vectors (0 or 1: the last flap vector)
+N = 21
