@@ -3,8 +3,8 @@
 Fixed laws and learned policies go through the same evaluation code (agents/evaluate.py). A policy sees
 only what the environment shows any agent: the observation (documented in ``rotor_env.envs.rotor_sles.RotorSLESEnv``)
 and a :class:`PolicyContext` built once from the env's public description (numbers of blades and
-observation widths, action mapping, C_max, control interval, episode length). It never reaches into the
-simulator (design README: "Agents never reach into the simulator").
+observation widths, its action map with C_max, its sector-law data, control interval, episode length). It never
+reaches into the simulator (design README: "Agents never reach into the simulator").
 """
 
 from __future__ import annotations
@@ -16,6 +16,9 @@ from typing import Any
 
 import numpy as np
 
+from rotor_env.config import SectorLawConfig
+from rotor_env.envs.action_map import ActionMap
+
 # Per-blade observation entries the fixed laws read (rotor_env.envs.rotor_sles docstring: index 0 sin ψ, 1 cos ψ).
 OBS_SIN_PSI = 0
 OBS_COS_PSI = 1
@@ -25,18 +28,17 @@ OBS_TIME_LEFT_FROM_END = 1
 
 @dataclass(frozen=True)
 class PolicyContext:
-    """What a policy may know about the environment besides the observation."""
+    """What a policy may know about the environment besides the observation: all of it read from the env the
+    policy acts in (its own action map, lock cap and sector-law data), never from a shipped preset."""
 
     n_blades: int
     obs_per_blade: int
     obs_rotor_width: int
-    action_mode: str              # 'continuous' | 'binary'
-    action_mapping: str           # 'linear' | 'log' (continuous mode)
-    log_decades: float
-    c_max_Nm_per_rad: float
+    action_map: ActionMap         # the env's one action <-> stiffness map (its C_max included)
+    sector_law: SectorLawConfig   # the sector-law data of the preset the env flies
     control_interval_deg: float
     episode_revs: int
-    preset_name: str
+    preset_name: str              # for labels only
 
     @classmethod
     def from_env(cls, env: Any) -> PolicyContext:
@@ -44,22 +46,19 @@ class PolicyContext:
         u = env.unwrapped if hasattr(env, "unwrapped") else env
         cfg = u.cfg
         return cls(n_blades=int(u.n_blades), obs_per_blade=int(u.obs_per_blade),
-                   obs_rotor_width=int(u.obs_rotor_width), action_mode=cfg.action_mode,
-                   action_mapping=cfg.action_mapping, log_decades=float(cfg.log_decades),
-                   c_max_Nm_per_rad=float(cfg.preset.lock.c_max_Nm_per_rad),
+                   obs_rotor_width=int(u.obs_rotor_width), action_map=u.action_map, sector_law=u.sector_law,
                    control_interval_deg=float(cfg.control_interval_deg), episode_revs=int(cfg.episode_revs),
                    preset_name=cfg.preset.name)
 
-    # --- the env's action mapping, inverted (rotor_env.envs.rotor_sles docstring, "Action Space")
+    @property
+    def c_max_Nm_per_rad(self) -> float:
+        """The env's lock cap C_max, N·m/rad."""
+        return self.action_map.c_max_Nm_per_rad
+
     def stiffness_to_action(self, c_Nm_per_rad: np.ndarray) -> np.ndarray:
-        """Commanded stiffness (N·m/rad) → the action that commands it (clipped to [0, C_max])."""
-        x = np.clip(np.asarray(c_Nm_per_rad, dtype=np.float64) / self.c_max_Nm_per_rad, 0.0, 1.0)
-        if self.action_mode == "binary":
-            return (x >= 0.5).astype(np.int8)
-        if self.action_mapping == "log":
-            d = self.log_decades
-            x = np.log10(1.0 + x * (10.0 ** d - 1.0)) / d
-        return (2.0 * x - 1.0).astype(np.float32)
+        """Commanded stiffness (N·m/rad) → the action that commands it (the env's map inverted, clipped to
+        [0, C_max]; rotor_env.envs.action_map)."""
+        return self.action_map.action_for(c_Nm_per_rad)
 
     def blade_azimuths(self, obs: np.ndarray) -> np.ndarray:
         """Blade azimuths ψ_b (rad, [0, 2π)) at the end of the last step, shape (..., n_blades)."""

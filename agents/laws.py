@@ -13,7 +13,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rotor_env.config import load_preset
 from rotor_env.physics.locks import sector_law_stiffness
 
 from .base import Policy, PolicyContext
@@ -72,8 +71,8 @@ class SectorLaw(Policy):
 
     def bind(self, ctx: PolicyContext) -> SectorLaw:
         super().bind(ctx)
-        if self.params is None:   # the paper's law with the preset's data (seed 000 sec. 3, fig. 6)
-            s = load_preset(ctx.preset_name).sector_law
+        if self.params is None:   # the paper's law with the env's preset data (seed 000 sec. 3, fig. 6)
+            s = ctx.sector_law
             self.params = SectorParams(s.start_deg, s.end_deg, s.ramp_width_deg, 1.0, s.fade_in_revs)
         return self
 

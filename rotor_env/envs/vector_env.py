@@ -24,7 +24,8 @@ from gymnasium.vector.utils import batch_space
 
 from ..config import ConfigError
 from . import kernel as K
-from .rotor_sles import OBS_BOUND, OBS_ROTOR_NAMES, EnvConfig, RotorBatch, validate_action
+from .batch import RotorBatch
+from .config import OBS_BOUND, OBS_ROTOR_NAMES, EnvConfig
 
 __all__ = ["RotorSLESVectorEnv", "RotorSLESSB3VecEnv", "make_sb3_vec_env"]
 
@@ -70,7 +71,7 @@ class _BatchCore:
 
     def _actions(self, actions: Any) -> np.ndarray:
         n = self._b.n
-        return validate_action(actions, self.cfg.action_mode, self.n_blades, batch=n)
+        return self._b.action_map.unit_command(actions, self.n_blades, batch=n)
 
 
 class RotorSLESVectorEnv(_BatchCore, VectorEnv):
@@ -250,9 +251,9 @@ class RotorSLESSB3VecEnv(_SB3VecEnv):
 
     def get_attr(self, attr_name: str, indices: Any = None) -> list[Any]:
         """Configuration attributes shared by every rotor (``EnvConfig`` fields, ``n_blades``,
-        ``obs_per_blade``, ``obs_rotor_width``, ``render_mode`` = None)."""
+        ``obs_per_blade``, ``obs_rotor_width``, ``action_map``, ``sector_law``, ``render_mode`` = None)."""
         extra = {"n_blades": self._b.nb, "obs_per_blade": K.OBS_PER_BLADE, "obs_rotor_width": len(OBS_ROTOR_NAMES),
-                 "render_mode": None}
+                 "render_mode": None, "action_map": self._b.action_map, "sector_law": self._core.cfg.preset.sector_law}
         if attr_name in extra:
             value = extra[attr_name]
         elif hasattr(self._core.cfg, attr_name):

@@ -9,11 +9,13 @@ from agents.base import PolicyContext
 from agents.evaluate import iqm, iqm_interval, probability_of_improvement, t_interval95
 from agents.laws import SectorLaw, SectorParams, make_law
 from rotor_env.config import load_preset
+from rotor_env.envs.action_map import ActionMap
 
 
-def _ctx(**kw):
-    base = dict(n_blades=5, obs_per_blade=9, obs_rotor_width=10, action_mode="continuous", action_mapping="linear",
-                log_decades=3.0, c_max_Nm_per_rad=1e6, control_interval_deg=10.0, episode_revs=20,
+def _ctx(action_mode="continuous", action_mapping="linear", log_decades=3.0, c_max_Nm_per_rad=1e6, **kw):
+    base = dict(n_blades=5, obs_per_blade=9, obs_rotor_width=10,
+                action_map=ActionMap(action_mode, action_mapping, log_decades, c_max_Nm_per_rad),
+                sector_law=load_preset("mi8_v1").sector_law, control_interval_deg=10.0, episode_revs=20,
                 preset_name="mi8_v1")
     base.update(kw)
     return PolicyContext(**base)
@@ -94,3 +96,26 @@ def test_statistics_closed_forms():
     assert lo < iqm(np.concatenate(tasks)) < hi
     # Student-t: n = 2, s = sqrt(2)/... : t(0.975, 1) = 12.706
     assert t_interval95([0.0, 2.0]) == pytest.approx(12.706 * math.sqrt(2) / math.sqrt(2), rel=1e-3)
+
+
+def test_policies_fly_the_sector_law_and_lock_cap_of_the_env_they_act_in():
+    """A user's preset (here Preset.replace of mi8_v1: the name stays 'mi8_v1', sector moved to 150-330 deg, C_max
+    halved) must reach the policy from the env itself. Before the fix the paper's law re-loaded the SHIPPED preset
+    by name (180-360 deg at 1e6), so at psi = 165 deg it commanded 0 where the env's sector is fully locked."""
+    import dataclasses
+
+    import gymnasium as gym
+
+    p = load_preset("mi8_v1")
+    user = dataclasses.replace(p, sector_law=dataclasses.replace(p.sector_law, start_deg=150.0, end_deg=330.0,
+                                                                  fade_in_revs=0.0),
+                               lock=dataclasses.replace(p.lock, c_max_Nm_per_rad=5e5))
+    assert user.name == "mi8_v1"
+    env = gym.make("rotor_env:RotorSLES-v0", preset=user, speed_range_kmh=(320.0, 330.0))
+    ctx = PolicyContext.from_env(env)
+    assert ctx.c_max_Nm_per_rad == 5e5 and ctx.sector_law.start_deg == 150.0
+    law = make_law("sector", ctx)
+    # 165 deg: half a ramp (30 deg wide, centred on the edge) past the start of the user's sector -> fully locked
+    c = law.stiffness(np.radians([165.0, 100.0]), np.array([10.0, 10.0]))
+    assert c[0] == pytest.approx(5e5) and c[1] == 0.0
+    env.close()

@@ -20,13 +20,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from rotor_env import ConfigError
-from rotor_env.envs.rotor_sles import (
-    DEFAULT_REWARD_WEIGHTS,
-    OBS_BLADE_NAMES,
-    OBS_ROTOR_NAMES,
-    RotorSLESEnv,
-    _template,
-)
+from rotor_env.envs.batch import _template
+from rotor_env.envs.config import DEFAULT_REWARD_WEIGHTS, OBS_BLADE_NAMES, OBS_ROTOR_NAMES
+from rotor_env.envs.rotor_sles import RotorSLESEnv
 
 FAST = {"speed_range_kmh": (300.0, 330.0)}
 
@@ -184,9 +180,12 @@ def test_bad_actions_raise_and_out_of_bounds_clipped(env):
 
 def test_log_mapping_endpoints():
     e = RotorSLESEnv(action_mapping="log", **FAST)
-    bt = e._b
-    c = bt.command(np.array([[0.0, 0.5, 1.0]]))
-    assert c[0, 0] == 0.0 and c[0, 2] == pytest.approx(bt.c_max) and 0 < c[0, 1] < 0.1 * bt.c_max
+    am = e.action_map
+    c = am.stiffness(np.array([[0.0, 0.5, 1.0]]))
+    cmax = e.cfg.preset.lock.c_max_Nm_per_rad
+    # C = C_max (10^(d u) - 1)/(10^d - 1): 0 and C_max at the ends, (10^1.5 - 1)/(10^3 - 1) C_max at u = 1/2
+    assert c[0, 0] == 0.0 and c[0, 2] == pytest.approx(cmax)
+    assert c[0, 1] == pytest.approx(cmax * (10 ** 1.5 - 1) / 999, rel=1e-12)
 
 
 def test_common_wrappers(env):

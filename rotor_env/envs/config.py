@@ -1,0 +1,156 @@
+"""The validated keyword arguments of ``RotorSLES-v0`` (:class:`EnvConfig`) and the env's fixed constants: the
+reward weights frozen with the id, the action modes, the observation names and scales (every entry is
+documented in rotor_env.envs.rotor_sles.RotorSLESEnv's docstring)."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Mapping, Sequence
+
+from ..config import ConfigError, Preset, check_choice, check_integer, check_number, load_preset
+from ..physics.constants import OBS_STATIONS_R_OVER_R
+from ..sim.pilot import DEFAULT_GAIN
+from ..sim.simulator import DEFAULT_DPSI_DEG
+from ..sim.trim import TRIM_GRID_SPEEDS_KMH
+from .action_map import ACTION_MAPPINGS, ACTION_MODES
+from .kernel import OBS_PER_BLADE
+
+__all__ = ["EnvConfig", "DEFAULT_REWARD_WEIGHTS", "ACTION_MODES", "ACTION_MAPPINGS", "SCENARIOS", "OBS_BLADE_NAMES",
+           "OBS_ROTOR_NAMES", "STATIONS_R_OVER_R", "TRIM_GRID_SPEEDS_KMH"]
+
+#: frozen with the v0 id: a change of any weight is a new env version (docs/environment.md, "Reward")
+DEFAULT_REWARD_WEIGHTS: Mapping[str, float] = {"stall": 10.0, "exceedance": 100.0, "pilot": 1.0, "actuation": 0.0}
+SCENARIOS = ("level", "pullup", "gust")
+#: radial stations of the stall-margin observations (seed 000 figs. 8-11 plot r/R = 0.91 and 0.98)
+STATIONS_R_OVER_R = OBS_STATIONS_R_OVER_R
+
+# observation scales (every entry order one; the table is in RotorSLESEnv's docstring)
+MARGIN_SCALE_RAD = math.radians(10.0)
+BETA_SCALE_RAD = 0.1
+CONTROL_SCALE_RAD = math.radians(10.0)
+CW_SIGMA_SCALE = 0.1
+OBS_BOUND = 10.0
+
+OBS_BLADE_NAMES = ("sin_psi", "cos_psi", "margin_075", "margin_091", "margin_098", "flap_angle", "flap_rate",
+                   "root_moment", "lock_stiffness")
+OBS_ROTOR_NAMES = ("hub_roll", "hub_pitch", "advance_ratio", "weight_coefficient", "density_ratio",
+                   "shaft_pitch", "collective", "cyclic_lateral", "cyclic_longitudinal", "time_left")
+assert len(OBS_BLADE_NAMES) == OBS_PER_BLADE
+
+
+# ---------------------------------------------------------------------------------------------------
+# Configuration and its validation
+# ---------------------------------------------------------------------------------------------------
+
+
+
+@dataclasses.dataclass(frozen=True)
+class EnvConfig:
+    """The validated keyword arguments of :class:`RotorSLESEnv` (see its docstring for each)."""
+
+    preset: Preset
+    speed_range_kmh: tuple[float, float]
+    masses_kg: tuple[float, ...]
+    altitudes_m: tuple[float, ...]
+    lock_model: str
+    action_mode: str
+    action_mapping: str
+    log_decades: float
+    control_interval_deg: float
+    reward_weights: Mapping[str, float]
+    episode_revs: int
+    scenario: str
+    pullup_collective_deg: float
+    pullup_start_rev: int
+    gust_speed_m_s: float
+    gust_start_rev: int
+    gust_length_revs: float
+    pilot_gain: float
+    max_episode_steps: int | None
+
+    @classmethod
+    def make(cls, preset: str | Preset = "mi8_v1", *, speed_range_kmh: Sequence[float] = (300.0, 360.0),
+             masses_kg: Sequence[float] | None = None, altitudes_m: Sequence[float] | None = None,
+             lock_model: str | None = None, action_mode: str = "continuous", action_mapping: str = "linear",
+             log_decades: float = 3.0, control_interval_deg: float = 10.0,
+             reward_weights: Mapping[str, float] | None = None, episode_revs: int = 20, scenario: str = "level",
+             pullup_collective_deg: float = 1.0, pullup_start_rev: int = 2, gust_speed_m_s: float = 5.0,
+             gust_start_rev: int = 2, gust_length_revs: float = 1.0, pilot_gain: float = DEFAULT_GAIN,
+             max_episode_steps: int | None = None) -> EnvConfig:
+        if isinstance(preset, str):
+            try:
+                preset_obj = load_preset(preset)
+            except ConfigError as exc:
+                raise ConfigError(f"preset = {preset!r}: {exc}") from None
+        elif isinstance(preset, Preset):
+            preset_obj = preset
+        else:
+            raise ConfigError(f"preset = {preset!r} must be a preset name (str) or a rotor_env.config.Preset")
+        g_lo, g_hi = TRIM_GRID_SPEEDS_KMH[0], TRIM_GRID_SPEEDS_KMH[-1]
+        try:
+            lo, hi = (float(v) for v in speed_range_kmh)
+        except (TypeError, ValueError):
+            raise ConfigError(f"speed_range_kmh = {speed_range_kmh!r} must be a pair (low, high) of speeds in km/h "
+                              f"within [{g_lo:g}, {g_hi:g}]") from None
+        if not (math.isfinite(lo) and math.isfinite(hi) and g_lo <= lo <= hi <= g_hi):
+            raise ConfigError(f"speed_range_kmh = {tuple(speed_range_kmh)!r} is out of range: low <= high, both "
+                              f"within [{g_lo:g}, {g_hi:g}] km/h (the trimmed-state grid)")
+        h = preset_obj.helicopter
+        masses = (h.mass_kg,) if masses_kg is None else masses_kg
+        if isinstance(masses, (str, bytes)) or not isinstance(masses, Sequence) or len(masses) == 0:
+            raise ConfigError(f"masses_kg = {masses_kg!r} must be a non-empty sequence of masses in kg")
+        masses = tuple(check_number(f"masses_kg[{i}]", m, 0.5 * h.mass_kg, 1.5 * h.mass_kg)
+                       for i, m in enumerate(masses))
+        alts = (h.altitude_m,) if altitudes_m is None else altitudes_m
+        if isinstance(alts, (str, bytes)) or not isinstance(alts, Sequence) or len(alts) == 0:
+            raise ConfigError(f"altitudes_m = {altitudes_m!r} must be a non-empty sequence of altitudes in m")
+        alts = tuple(check_number(f"altitudes_m[{i}]", a, -500.0, 6000.0) for i, a in enumerate(alts))
+        lm = preset_obj.lock.model if lock_model is None else check_choice("lock_model", lock_model,
+                                                                      ("spring", "hydraulic"))
+        am = check_choice("action_mode", action_mode, ACTION_MODES)
+        amap = check_choice("action_mapping", action_mapping, ACTION_MAPPINGS)
+        dec = check_number("log_decades", log_decades, 0.5, 8.0)
+        ci = check_number("control_interval_deg", control_interval_deg, DEFAULT_DPSI_DEG, 360.0)
+        n_sub = ci / DEFAULT_DPSI_DEG
+        if abs(n_sub - round(n_sub)) > 1e-9 or abs(360.0 / ci - round(360.0 / ci)) > 1e-9:
+            raise ConfigError(f"control_interval_deg = {control_interval_deg!r} is not allowed: a multiple of the "
+                              f"simulator step {DEFAULT_DPSI_DEG:g} deg that divides 360 deg (e.g. 5, 10, 15, 20, 30)")
+        w = dict(DEFAULT_REWARD_WEIGHTS)
+        if reward_weights is not None:
+            if not isinstance(reward_weights, Mapping):
+                raise ConfigError(f"reward_weights = {reward_weights!r} must be a mapping with keys "
+                                  f"{sorted(DEFAULT_REWARD_WEIGHTS)}")
+            bad = sorted(set(reward_weights) - set(DEFAULT_REWARD_WEIGHTS))
+            if bad:
+                raise ConfigError(f"reward_weights: unknown key(s) {bad}; allowed: {sorted(DEFAULT_REWARD_WEIGHTS)}")
+            for k, v in reward_weights.items():
+                w[k] = check_number(f"reward_weights[{k!r}]", v, 0.0, 1e6)
+        er = check_integer("episode_revs", episode_revs, 1, 1000)
+        sc = check_choice("scenario", scenario, SCENARIOS)
+        pc = check_number("pullup_collective_deg", pullup_collective_deg, -5.0, 5.0)
+        ps = check_integer("pullup_start_rev", pullup_start_rev, 0, 1000)
+        gs = check_number("gust_speed_m_s", gust_speed_m_s, -20.0, 20.0)
+        gst = check_integer("gust_start_rev", gust_start_rev, 0, 1000)
+        gl = check_number("gust_length_revs", gust_length_revs, 0.0, 100.0, lo_open=True)
+        pg = check_number("pilot_gain", pilot_gain, 0.0, 1.5)
+        mes = None if max_episode_steps is None else check_integer("max_episode_steps", max_episode_steps, 1, 10 ** 9)
+        return cls(preset=preset_obj, speed_range_kmh=(lo, hi), masses_kg=masses, altitudes_m=alts, lock_model=lm,
+                   action_mode=am, action_mapping=amap, log_decades=dec, control_interval_deg=ci, reward_weights=w,
+                   episode_revs=er, scenario=sc, pullup_collective_deg=pc, pullup_start_rev=ps, gust_speed_m_s=gs,
+                   gust_start_rev=gst, gust_length_revs=gl, pilot_gain=pg, max_episode_steps=mes)
+
+    @property
+    def n_sub(self) -> int:
+        """RK4 steps of the simulator per env step."""
+        return int(round(self.control_interval_deg / DEFAULT_DPSI_DEG))
+
+    @property
+    def steps_per_rev(self) -> int:
+        """Env steps per rotor revolution."""
+        return int(round(360.0 / self.control_interval_deg))
+
+    @property
+    def episode_steps(self) -> int:
+        n = self.episode_revs * self.steps_per_rev
+        return n if self.max_episode_steps is None else min(n, self.max_episode_steps)
