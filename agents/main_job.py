@@ -14,6 +14,7 @@ from pathlib import Path
 
 from rotor_env.config import load_preset
 from rotor_env.io_utils import atomic_write_text
+from rotor_env.physics.constants import KMH_PER_M_S
 
 # The embedded default: small enough for about 5 minutes on 2 cores, big enough to show every stage.
 MAIN_JOB = {"speed_kmh": 330.0, "eval_speeds_kmh": (320.0, 330.0), "train_timesteps": 65536, "n_envs": 8,
@@ -27,7 +28,7 @@ def _progress(step: int, total: int, what: str) -> None:
 def run_main_job(args: argparse.Namespace) -> int:
     from rotor_env.cli.simulate import summarize as sim_summary
     from rotor_env.cli.structure import run_fan
-    from rotor_env.physics.structure import solve_modes
+    from rotor_env.physics.modes import solve_modes
     from rotor_env.sim.trim import simulate_trimmed, trimmed_state
 
     from .evaluate import evaluate, summarize
@@ -53,7 +54,7 @@ def run_main_job(args: argparse.Namespace) -> int:
     _progress(2, total, f"trimmed rotor at {v:g} km/h, hinged and with the sector law")
     trims = {}
     for law in ("hinged", "sector"):
-        tr = trimmed_state(preset, v / 3.6, law)
+        tr = trimmed_state(preset, v / KMH_PER_M_S, law)
         sim, res = simulate_trimmed(preset, tr, n_revs=2)
         trims[law] = (tr, sim_summary(res, sim))
 

@@ -25,6 +25,7 @@ import time  # noqa: E402
 import numpy as np  # noqa: E402
 
 from rotor_env.config import load_preset  # noqa: E402
+from rotor_env.physics.constants import KMH_PER_M_S  # noqa: E402
 from rotor_env.physics.reference_numpy import reference_rotor, rk4_numpy  # noqa: E402
 from rotor_env.sim.simulator import FlightCondition, Simulator  # noqa: E402
 
@@ -36,7 +37,7 @@ def main() -> int:
     ap.add_argument("--numpy-revs", type=int, default=2, help="revolutions timed for NumPy (default 2)")
     a = ap.parse_args()
     p = load_preset("mi8_v1")
-    sim = Simulator(p, FlightCondition.level(p, 330 / 3.6))
+    sim = Simulator(p, FlightCondition.level(p, 330 / KMH_PER_M_S))
     sim.run("sector", 2)                       # compile / load the cache, warm up
     best = float("inf")
     for _ in range(3):

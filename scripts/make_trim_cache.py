@@ -22,6 +22,7 @@ import time
 import numpy as np
 
 from rotor_env.config import load_preset
+from rotor_env.physics.constants import KMH_PER_M_S
 from rotor_env.sim import trim_cache as cache
 from rotor_env.sim.trim import (
     TRIM_GRID_LAWS,
@@ -56,7 +57,7 @@ def main(argv: list[str] | None = None) -> int:
             for law in args.laws:
                 for lm in args.lock_models if law != "hinged" else [base.lock.model]:
                     def step(v, warm, preset=preset, law=law, lm=lm):
-                        return warm_trimmed_state(preset, v / 3.6, law, lm, warm=warm, folder=folder)
+                        return warm_trimmed_state(preset, v / KMH_PER_M_S, law, lm, warm=warm, folder=folder)
                     for v, r in speed_march(args.speeds_kmh, step).items():
                         n_all += 1
                         n_ok += int(r.trim_converged)

@@ -15,13 +15,16 @@ import math
 import numpy as np
 
 from rotor_env.config import Preset
+from rotor_env.physics.constants import KMH_PER_M_S, UT_MIN_OVER_TIP
 from rotor_env.physics.loads import BL, EL, ROT
 from rotor_env.sim.analysis import harmonics
 from rotor_env.sim.simulator import FlightCondition, SimResult, SimulationDiverged, Simulator
 
 __all__ = ["KMH", "metrics", "trimmed_run", "pullup_run", "lock_variant", "sector_variant"]
 
-KMH = 1.0 / 3.6
+#: m/s per km/h, multiplied (v_kmh * KMH): kept as the multiplication because the trim-cache keys and the
+#: digits of docs/validation.md were computed with it (v_kmh / KMH_PER_M_S differs in the last bit)
+KMH = 1.0 / KMH_PER_M_S
 
 
 def metrics(res: SimResult, sim: Simulator) -> dict:
@@ -68,7 +71,7 @@ def metrics(res: SimResult, sim: Simulator) -> dict:
     s["torque_ptp_Nm"] = float(np.ptp(res.rotor[sl, ROT.TORQUE]))
     a = res.element[sl, :, :, EL.ALPHA]
     ut = res.element[sl, :, :, EL.UT]
-    a_ok = np.where(ut > 0.1, a, -np.inf)
+    a_ok = np.where(ut > UT_MIN_OVER_TIP, a, -np.inf)
     i = np.unravel_index(np.argmax(a_ok), a_ok.shape)
     s["disk_alpha_max_deg"] = float(np.degrees(a_ok[i]))
     s["disk_alpha_max_psi_deg"] = float(np.degrees(psi[i[0], i[1]]))

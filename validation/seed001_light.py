@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from rotor_env.config import Preset, load_preset
+from rotor_env.physics.constants import G0
 from rotor_env.physics.loads import BL, ROT
 from rotor_env.sim.analysis import harmonics, twist_at
 
@@ -155,7 +156,7 @@ def case_light(ctx: Ctx) -> tuple[str, list[Row]]:
                     f"peak α {lit_c[2]['disk_alpha_max_deg']:.0f}° at ψ {lit_c[2]['disk_alpha_max_psi_deg']:.0f}°, "
                     f"stall area {pct(lit_c[2]['stall_area_fraction'], 0)}; "
                     f"thrust {lit_c[2]['thrust_N'] / 1e3:.0f} kN "
-                    f"= {lit_c[2]['thrust_N'] / (p.helicopter.mass_kg * 9.80665):.1f} × weight",
+                    f"= {lit_c[2]['thrust_N'] / (p.helicopter.mass_kg * G0):.1f} × weight",
                     "no",
                     f"seed 001 does not say where its collective is measured, nor its twist. Our trimmed level flight "
                     f"at 180 km/h needs θ_0.75 = {col_level:.2f}°: 21.44° is {PULLUP_COLLECTIVE_DEG - col_level:.0f}° "
@@ -243,7 +244,7 @@ def case_light(ctx: Ctx) -> tuple[str, list[Row]]:
                     "trimmed elastic rotor's shaft power at " + ", ".join(
                         f"{v:.0f} km/h {x:.0f} kW" for v, x, _ in tpw if x is not None) + " follows the same curve"))
     lf180 = level_flight(p, 180.0 * KMH)
-    f_imp = (math.tan(math.radians(3.96)) * p.helicopter.mass_kg * 9.80665
+    f_imp = (math.tan(math.radians(3.96)) * p.helicopter.mass_kg * G0
              / (0.5 * lf180.density_kg_m3 * (180 * KMH) ** 2))
     rows.append(Row("001 fig. 2b, fig. 10", "shaft (fuselage) pitch in level flight at 180 km/h (the collective "
                     "pull-up keeps it: −3.96°)", "−3.96°",

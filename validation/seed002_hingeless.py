@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from rotor_env.config import Preset, load_preset
+from rotor_env.physics.constants import G0, RHO_SL_KG_M3
 from rotor_env.physics.loads import BL, EL, ROT
 from rotor_env.sim.analysis import harmonics
 from rotor_env.sim.simulator import FlightCondition, Simulator
@@ -116,7 +117,7 @@ def case_hingeless(ctx: Ctx) -> tuple[str, list[Row]]:
         tip_aero[frac] = (math.degrees(float(a)), float(mach), float(cl), float(cm), af)
     harm_t = harmonics(np.degrees(runs[(1.0, 400.0)][3].blade[runs[(1.0, 400.0)][3].last_revs(1), 0, BL.PHI_TIP]), 8)
     n_dom = int(np.argmax(harm_t[2:]) + 2)
-    from rotor_env.physics.structure import solve_modes
+    from rotor_env.physics.modes import solve_modes
     t0 = solve_modes(base).by_label()["T0"]
 
     rows = []
@@ -267,8 +268,8 @@ def case_hingeless(ctx: Ctx) -> tuple[str, list[Row]]:
                     "cancelled by tilting the thrust forward. The seed's propellers presumably also overcome the "
                     "rotor's drag (a share above 1 in our terms); our shares are chosen"))
     a_disk = math.pi * base.rotor.radius_m ** 2
-    t_h = base.helicopter.mass_kg * 9.80665
-    p_ideal = t_h ** 1.5 / math.sqrt(2 * 1.225 * a_disk) / 1e3
+    t_h = base.helicopter.mass_kg * G0
+    p_ideal = t_h ** 1.5 / math.sqrt(2 * RHO_SL_KG_M3 * a_disk) / 1e3
     k3 = next(i for i, r in enumerate(rows) if r.seed == "002 sec. 4")
     rows[k3] = dataclasses.replace(rows[k3], why=rows[k3].why + f"; ideal induced hover power T^1.5/√(2ρA) = "
                                    f"{p_ideal:.0f} kW, figure of merit {p_ideal / hover:.2f}")

@@ -14,7 +14,7 @@ TAB2 = {1.0: {"F0": 1.072, "F1": 2.659, "F2": 4.941, "F3": 7.497, "C0": 0.616, "
 
 @case("structure", "Blade structure: seed 000 fig. 7 (resonances of the locked blade) and seed 002 Tab. 2 (recheck)")
 def case_structure(ctx: Ctx) -> tuple[str, list[Row]]:
-    from rotor_env.physics.structure import fan_crossings, solve_modes
+    from rotor_env.physics.modes import fan_crossings, solve_modes
     p = load_preset("mi8_v1")
     _x, _c, cr = fan_crossings(p, harmonics=[5, 8], n_per_motion=5)
     f2 = [c["c_Nm_per_rad"] for c in cr if c["label"] == "F2" and c["harmonic"] == 5]
@@ -39,7 +39,7 @@ def case_structure(ctx: Ctx) -> tuple[str, list[Row]]:
                     "fitted within physical bounds (docs/structure.md § 3, criterion 3 %); the torsion modes' speed "
                     "dependence cannot be followed exactly (propeller moment gives a Southwell coefficient of 1)"))
     body = f"""A recheck of docs/structure.md with the current code: the fan crossings of mi8_v1
-(rotor_env.physics.structure.fan_crossings) and Tab. 2 of seed 002 for hingeless_6blade (solve_modes at 100 % and
+(rotor_env.physics.modes.fan_crossings) and Tab. 2 of seed 002 for hingeless_6blade (solve_modes at 100 % and
 90 % rotor
 speed).
 

@@ -29,7 +29,7 @@ def _basis_check(preset: Preset, c: float) -> float:
     """Largest relative error of the reduced model's first three flap frequencies at stiffness C against the
     full FE eigen-analysis (docs/simulator.md's accuracy statement), for the basis spanning 0..C_max."""
     from rotor_env.physics.basis import basis_flap_frequencies
-    from rotor_env.physics.structure import solve_modes
+    from rotor_env.physics.modes import solve_modes
     sim = Simulator(preset, FlightCondition.level(preset, 330.0 * KMH))
     red = basis_flap_frequencies(sim.basis, c)[:3]
     full = solve_modes(preset, stiffness_Nm_per_rad=c)
@@ -209,7 +209,7 @@ def case_sweeps(ctx: Ctx) -> tuple[str, list[Row]]:
                             "yes" if free else "no",
                             f"{len(free)} of {len(ok)} converged laws reach margin ≥ 0 at r/R 0.98; the stall area "
                             f"falls by at most {100 * (1 - best['m']['stall_area_fraction'] / max(h0, 1e-12)):.0f} %"))
-    from rotor_env.physics.structure import solve_modes
+    from rotor_env.physics.modes import solve_modes
     f2 = {c: solve_modes(base, stiffness_Nm_per_rad=c).by_label()["F2"] for c in plan["C"]}
     for v in (330.0, 360.0):
         for lm in ("spring", "hydraulic"):

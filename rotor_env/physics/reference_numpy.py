@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from .airfoils import load_airfoil, pack_airfoils
-from .atmosphere import G0
+from .constants import G0, LIFT_SLOPE_PER_RAD
 from .structure import interpolation_matrix
 
 __all__ = ["ReferenceRotor", "reference_rotor", "rotor_rhs_numpy", "rk4_numpy"]
@@ -86,7 +86,8 @@ class ReferenceRotor:
 
 
 def reference_rotor(sim: Any, *, n_elements: int = 20, element_spacing: str = "cosine",
-                    lift_mode: str = "table", lift_slope: float = 5.73, cd0: float = 0.01, tip_loss: bool = True,
+                    lift_mode: str = "table", lift_slope: float = LIFT_SLOPE_PER_RAD, cd0: float = 0.01,
+                    tip_loss: bool = True,
                     gravity: bool = True, structural_damping: float = 0.01) -> ReferenceRotor:
     """The reference's inputs for the rotor of ``sim`` (a rotor_env.sim.simulator.Simulator; duck-typed, so
     physics does not import sim), from ``sim.preset``, ``sim.flight`` (read now: call

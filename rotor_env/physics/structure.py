@@ -524,20 +524,3 @@ def interpolation_matrix(model: FEModel, r_m: np.ndarray, motion: str, derivativ
     cols = np.flatnonzero(g2f >= 0)
     H[:, g2f[cols]] = H_glob[:, cols]
     return H
-
-
-# ---------------------------------------------------------------------------------------------------
-# Transitional: the eigen-analysis moved to rotor_env.physics.modes. These names still resolve here
-# (lazily, so there is no import cycle) until the callers outside the physics layer import them from
-# rotor_env.physics.modes; then this block goes.
-# ---------------------------------------------------------------------------------------------------
-
-_MOVED_TO_MODES = frozenset({"ModalResult", "modal_analysis", "solve_modes", "fan_sweep", "southwell_sweep",
-                             "fan_crossings"})
-
-
-def __getattr__(name: str):
-    if name in _MOVED_TO_MODES:
-        from . import modes
-        return getattr(modes, name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -37,7 +37,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..config import ConfigError
+from ..config import ConfigError, check_integer, check_number
 from ..physics.loads import ROT
 from ..physics.locks import sector_law_params, sector_law_stiffness
 from .simulator import SimResult, Simulator
@@ -93,10 +93,8 @@ class Pilot:
                  max_step_rad: float = DEFAULT_MAX_STEP_RAD, tolerances: TrimTolerances | None = None) -> None:
         if not isinstance(sim, Simulator):
             raise ConfigError(f"sim must be a rotor_env.sim.simulator.Simulator, got {type(sim).__name__}")
-        if not (isinstance(gain, (int, float)) and math.isfinite(gain) and 0.0 < gain <= 1.5):
-            raise ConfigError(f"gain = {gain!r} is out of range: a finite number in (0, 1.5]")
-        if not (isinstance(max_step_rad, (int, float)) and math.isfinite(max_step_rad) and max_step_rad > 0.0):
-            raise ConfigError(f"max_step_rad = {max_step_rad!r} is out of range: a finite number > 0")
+        check_number("gain", gain, 0.0, 1.5, lo_open=True)
+        check_number("max_step_rad", max_step_rad, 0.0, math.inf, lo_open=True, unit="rad")
         jac = np.asarray(jacobian, float)
         if jac.shape != (4, 4) or not np.all(np.isfinite(jac)):
             raise ConfigError(f"jacobian must be a finite (4, 4) array, got shape {jac.shape}")
@@ -175,8 +173,7 @@ class Pilot:
     def fly(self, command: Callable[[Simulator], np.ndarray], n_revs: int, n_steps: int = 1) -> list[np.ndarray]:
         """Fly ``n_revs`` revolutions with the per-blade command ``command(sim)`` (N·m/rad) evaluated every
         ``n_steps`` steps; returns the residual of every revolution flown."""
-        if isinstance(n_revs, bool) or int(n_revs) != n_revs or n_revs < 1:
-            raise ConfigError(f"n_revs = {n_revs!r} must be a positive integer")
+        check_integer("n_revs", n_revs, 1, math.inf)
         n = self.sim.steps_per_rev
         if n % n_steps:
             raise ConfigError(f"n_steps = {n_steps} must divide the {n} steps of a revolution")

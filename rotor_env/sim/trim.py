@@ -55,8 +55,9 @@ from typing import Any, TypeVar
 import numpy as np
 import scipy.optimize
 
-from ..config import ConfigError, Preset
-from ..physics.atmosphere import G0, isa
+from ..config import ConfigError, Preset, check_choice, check_integer, check_number
+from ..physics.atmosphere import isa
+from ..physics.constants import G0, KMH_PER_M_S
 from ..physics.loads import ROT
 from . import trim_cache as cache
 from .helicopter import level_flight
@@ -91,9 +92,9 @@ JACOBIAN_STEP_RAD = math.radians(0.1)   # central-difference step of every contr
 MAX_POLISH = 6              # solve / move warm start / re-check passes
 CONTROL_LIMIT_RAD = math.radians(40.0)  # the solver's box: FlightCondition allows ±45°
 HYBR_STEP_FACTOR = 1.0      # MINPACK's initial step bound (default 100): small steps from a warm start
-CONTINUATION_FROM_M_S = 250.0 / 3.6   # speed continuation (failed cold start): from here or 100 km/h lower
-CONTINUATION_SPAN_M_S = 100.0 / 3.6
-CONTINUATION_STEP_M_S = 10.0 / 3.6
+CONTINUATION_FROM_M_S = 250.0 / KMH_PER_M_S   # speed continuation (failed cold start): from here or 100 km/h lower
+CONTINUATION_SPAN_M_S = 100.0 / KMH_PER_M_S
+CONTINUATION_STEP_M_S = 10.0 / KMH_PER_M_S
 #: the lock stiffness steps (fractions of the full level) of :func:`stiffness_ladder`: the fade-in of seed 000 unit 30
 STIFFNESS_LADDER_FRACTIONS = (0.25, 0.5, 0.75, 1.0)
 
@@ -174,13 +175,9 @@ def condition_preset(preset: Preset, mass_kg: float | None = None, altitude_m: f
     """``preset`` with the helicopter's mass and altitude replaced (validated again); the cache keys use it."""
     changes: dict[str, float] = {}
     if mass_kg is not None:
-        if not (isinstance(mass_kg, (int, float)) and math.isfinite(mass_kg) and mass_kg > 0.0):
-            raise ConfigError(f"mass_kg = {mass_kg!r} is out of range: a finite number > 0")
-        changes["mass_kg"] = float(mass_kg)
+        changes["mass_kg"] = check_number("mass_kg", mass_kg, 0.0, math.inf, lo_open=True, unit="kg")
     if altitude_m is not None:
-        if not (isinstance(altitude_m, (int, float)) and math.isfinite(altitude_m) and -500.0 <= altitude_m <= 8000.0):
-            raise ConfigError(f"altitude_m = {altitude_m!r} is out of range: a finite number in [-500, 8000] m")
-        changes["altitude_m"] = float(altitude_m)
+        changes["altitude_m"] = check_number("altitude_m", altitude_m, -500.0, 8000.0, unit="m")
     if not changes:
         return preset
     return preset.replace(helicopter=dataclasses.replace(preset.helicopter, **changes))
@@ -316,7 +313,7 @@ class TrimResult:
     def to_json_dict(self) -> dict:
         """JSON-ready summary: controls in degrees, residuals in N and N·m, tolerances, Jacobian."""
         return {
-            "preset": self.preset_name, "speed_kmh": self.speed_m_s * 3.6, "law": self.law,
+            "preset": self.preset_name, "speed_kmh": self.speed_m_s * KMH_PER_M_S, "law": self.law,
             "lock_model": self.lock_model, "stiffness_Nm_per_rad": self.stiffness_Nm_per_rad,
             "sector_active": self.sector_active,
             "controls": {"collective_deg": math.degrees(self.controls["collective_rad"]),
@@ -422,10 +419,7 @@ def _resolve_stiffness(preset: Preset, law: str, stiffness: float | None) -> flo
         return 0.0
     if stiffness is None:
         return float(preset.lock.c_max_Nm_per_rad)
-    s = float(stiffness)
-    if not (math.isfinite(s) and 0.0 <= s <= 1e9):
-        raise ConfigError(f"stiffness_Nm_per_rad = {stiffness!r} is out of range: a finite number in [0, 1e9]")
-    return s
+    return check_number("stiffness_Nm_per_rad", stiffness, 0.0, 1e9, unit="N·m/rad")
 
 
 def trim(preset: Preset, speed_m_s: float, law: str = "hinged", *, lock_model: str | None = None,
@@ -500,7 +494,7 @@ def trim(preset: Preset, speed_m_s: float, law: str = "hinged", *, lock_model: s
     result.n_revs, result.n_evals = spent
     result.wall_time_s = time.perf_counter() - t_start
     if raise_on_failure and not result.trim_converged:
-        raise TrimError(f"trim of {preset.name} at {speed_m_s * 3.6:.1f} km/h ({law}) failed: {result.message}")
+        raise TrimError(f"trim of {preset.name} at {speed_m_s * KMH_PER_M_S:.1f} km/h ({law}) failed: {result.message}")
     return result
 
 
@@ -510,12 +504,9 @@ def _solve(preset: Preset, speed_m_s: float, law: str, *, lock_model: str | None
            max_polish: int, model_options: dict[str, Any]) -> TrimResult:
     if not isinstance(preset, Preset):
         raise ConfigError(f"preset must be a rotor_env.config.Preset, got {type(preset).__name__}")
-    if law not in LAWS:
-        raise ConfigError(f"law = {law!r} is not allowed: one of {', '.join(map(repr, LAWS))}")
-    if not (isinstance(speed_m_s, (int, float)) and math.isfinite(speed_m_s) and 0.0 < speed_m_s <= 150.0):
-        raise ConfigError(f"speed_m_s = {speed_m_s!r} is out of range: a finite number in (0, 150] m/s")
-    if isinstance(revs_per_eval, bool) or int(revs_per_eval) != revs_per_eval or not 2 <= revs_per_eval <= 50:
-        raise ConfigError(f"revs_per_eval = {revs_per_eval!r} is out of range: an integer in [2, 50]")
+    check_choice("law", law, LAWS)
+    check_number("speed_m_s", speed_m_s, 0.0, 150.0, lo_open=True, unit="m/s")
+    check_integer("revs_per_eval", revs_per_eval, 2, 50)
     t_start = time.perf_counter()
     stiffness = _resolve_stiffness(preset, law, stiffness_Nm_per_rad)
     targets = trim_targets(preset, speed_m_s)
@@ -528,7 +519,7 @@ def _solve(preset: Preset, speed_m_s: float, law: str, *, lock_model: str | None
     flight = FlightCondition.level(preset, speed_m_s, **dict(zip(CONTROL_NAMES, x, strict=True)))
     sim = Simulator(_trim_preset(preset), flight, dpsi_deg=dpsi_deg, n_elements=n_elements, lock_model=lock_model,
                     **model_options)
-    sector_active = not (law == "sector" and speed_m_s * 3.6 < preset.sector_law.switch_on_speed_kmh)
+    sector_active = not (law == "sector" and speed_m_s * KMH_PER_M_S < preset.sector_law.switch_on_speed_kmh)
     run_law, run_stiff = law, (None if law == "hinged" else stiffness)
     ev = _Evaluator(sim, run_law, run_stiff, targets, int(revs_per_eval))
     message = ""
@@ -769,7 +760,7 @@ def trimmed_state(preset: Preset, speed_m_s: float, law: str = "hinged", lock_mo
         if store:
             cache.store(key, result.to_arrays(), folder=folder)
     if raise_on_failure and not result.trim_converged:
-        raise TrimError(f"trim of {preset.name} at {speed_m_s * 3.6:.1f} km/h ({law}) failed: {result.message}")
+        raise TrimError(f"trim of {preset.name} at {speed_m_s * KMH_PER_M_S:.1f} km/h ({law}) failed: {result.message}")
     return result
 
 

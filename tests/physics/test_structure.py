@@ -20,14 +20,8 @@ from scipy.optimize import brentq
 
 from rotor_env.cli import main as cli_main
 from rotor_env.config import ConfigError, load_preset, preset_from_dict
-from rotor_env.physics.structure import (
-    build_fe_model,
-    fan_sweep,
-    interpolation_matrix,
-    modal_analysis,
-    solve_modes,
-    southwell_sweep,
-)
+from rotor_env.physics.modes import fan_sweep, modal_analysis, solve_modes, southwell_sweep
+from rotor_env.physics.structure import build_fe_model, interpolation_matrix
 
 # ---------------------------------------------------------------------------------------------------
 # helpers

@@ -14,7 +14,7 @@ import pytest
 
 from rotor_env.config import load_preset
 from rotor_env.physics.loads import BL, ROT
-from rotor_env.physics.structure import solve_modes
+from rotor_env.physics.modes import solve_modes
 from rotor_env.sim.simulator import FlightCondition, Simulator, lock_number
 
 A_LIFT = 5.73

@@ -225,7 +225,7 @@ def test_fig8_torsion_cycles_follow_the_first_torsion_mode():
     # seed 002: the torsion cycles per revolution correspond to T0 (Tab. 2: 4.55/rev); the largest harmonic
     # of the tip torsion above 1/rev within 1/rev of the model's T0
     from rotor_env.physics.loads import BL
-    from rotor_env.physics.structure import solve_modes
+    from rotor_env.physics.modes import solve_modes
     p = load_preset("hingeless_6blade")
     tr = trimmed_state(p, 400 * KMH, "hinged")
     sim, res = simulate_trimmed(p, tr, 2)
