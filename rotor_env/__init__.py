@@ -17,10 +17,13 @@ def _register() -> None:
     # lazily, on first use, so `import rotor_env` stays light
     from gymnasium.envs.registration import register, registry
 
+    from .envs.horizon import episode_steps
+
     if "RotorSLES-v0" not in registry:
+        # the env's own default horizon (20 revolutions of 36 steps of 10°: 720), defined in rotor_env.envs.horizon
         register(id="RotorSLES-v0", entry_point="rotor_env.envs.rotor_sles:RotorSLESEnv",
                  vector_entry_point="rotor_env.envs.vector_env:RotorSLESVectorEnv",
-                 max_episode_steps=720)   # 20 revolutions of 36 steps (10°): the env's own default horizon
+                 max_episode_steps=episode_steps())
 
 
 _register()

@@ -14,6 +14,7 @@ from ..sim.pilot import DEFAULT_GAIN
 from ..sim.simulator import DEFAULT_DPSI_DEG
 from ..sim.trim import TRIM_GRID_SPEEDS_KMH
 from .action_map import ACTION_MAPPINGS, ACTION_MODES
+from .horizon import CONTROL_INTERVAL_DEG, EPISODE_REVS
 from .kernel import OBS_PER_BLADE
 
 __all__ = ["EnvConfig", "DEFAULT_REWARD_WEIGHTS", "ACTION_MODES", "ACTION_MAPPINGS", "SCENARIOS", "OBS_BLADE_NAMES",
@@ -73,8 +74,9 @@ class EnvConfig:
     def make(cls, preset: str | Preset = "mi8_v1", *, speed_range_kmh: Sequence[float] = (300.0, 360.0),
              masses_kg: Sequence[float] | None = None, altitudes_m: Sequence[float] | None = None,
              lock_model: str | None = None, action_mode: str = "continuous", action_mapping: str = "linear",
-             log_decades: float = 3.0, control_interval_deg: float = 10.0,
-             reward_weights: Mapping[str, float] | None = None, episode_revs: int = 20, scenario: str = "level",
+             log_decades: float = 3.0, control_interval_deg: float = CONTROL_INTERVAL_DEG,
+             reward_weights: Mapping[str, float] | None = None, episode_revs: int = EPISODE_REVS,
+             scenario: str = "level",
              pullup_collective_deg: float = 1.0, pullup_start_rev: int = 2, gust_speed_m_s: float = 5.0,
              gust_start_rev: int = 2, gust_length_revs: float = 1.0, pilot_gain: float = DEFAULT_GAIN,
              max_episode_steps: int | None = None) -> EnvConfig:

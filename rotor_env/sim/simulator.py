@@ -274,7 +274,7 @@ class Simulator:
         if not isinstance(flight, FlightCondition):
             raise ConfigError(f"flight must be a FlightCondition, got {type(flight).__name__}")
         self.preset, self.flight = preset, flight
-        rot, bl, lk = preset.rotor, preset.blade, preset.lock
+        rot, lk = preset.rotor, preset.lock
         dpsi_deg = _finite("dpsi_deg", dpsi_deg, 0.05, 30.0)
         self.lock_model = lk.model if lock_model is None else lock_model
         lock_code = lock_model_code(self.lock_model)
@@ -305,8 +305,50 @@ class Simulator:
         nf, nl, nt = bs.n_f, bs.n_l, bs.n_t
         self._check_step_stability(self.c_max, "dpsi_deg", dpsi_deg)
 
-        # --- blade elements
-        edges = element_edges(rot.root_cutout_m, R, n_elements, element_spacing)
+        # --- blade elements, airfoil tables, model scalars and the packed model
+        el, ft, crit, crit_neg = self._element_properties(n_elements, element_spacing, lift_mode)
+        const = np.zeros(K.N)
+        const[K.OMEGA], const[K.RADIUS] = om, R
+        const[K.N_BLADES], const[K.INFLOW], const[K.LOCK] = nb, infl, lock_code
+        const[K.BETA_REF], const[K.C_MAX] = self.beta_ref_rad, max(self.c_max, 1e-9)
+        const[K.TAU_BLEED] = lk.bleed_time_constant_s
+        const[K.LIFT_MODE] = 1.0 if lift_mode == "linear" else 0.0
+        const[K.LIFT_SLOPE], const[K.CD0], const[K.TIP_LOSS] = lift_slope, cd0, 1.0 if tip_loss else 0.0
+        const[K.E], const[K.K_PITCH] = e, rot.pitch_link_stiffness_Nm_per_rad
+        const[K.N_F], const[K.N_L], const[K.N_T] = nf, nl, nt
+        const[K.R054] = 0.54 * R
+        const[K.HINGED] = 1.0 if rot.hub_type == "articulated" else 0.0
+        const[K.MAX_DEFL] = 0.5 * R
+        const[K.N_QS] = bs.n_qs
+        self.tip_speed_m_s = om * R
+        self.gravity = bool(gravity)
+        self.fl = np.zeros(F.N)
+        pack_flight(self.fl, self.tip_speed_m_s, flight.speed_m_s, flight.density_kg_m3, flight.speed_of_sound_m_s,
+                    flight.controls(), self.gravity)
+        self.mu, self.mu_z = float(self.fl[F.MU]), float(self.fl[F.MU_Z])
+
+        self.model = self._pack_model(model, el, ft, crit, crit_neg, const, structural_damping)
+        self.n_q = bs.n_q
+        self.n_y = state_size(nb, self.n_q)
+        level, start, end, ramp, fade = sector_law_params(preset, self.c_max, om)
+        #: the preset's sector law at C_max, switched on at t = 0 (Simulator.run moves the switch-on time)
+        self.sector_law = SectorLawParams(float(level), float(start), float(end), float(ramp), float(fade), 0.0)
+        #: the lock actuator between command and blade (preset data)
+        self.actuator = ActuatorParams(float(lk.rate_limit_Nm_per_rad_per_s), float(lk.lag_time_constant_s))
+        if infl == 0:
+            self._lam0_init = float(prescribed_inflow)
+        else:
+            weight = preset.helicopter.mass_kg * G0
+            rho = max(flight.density_kg_m3, 1e-9)
+            ct0 = weight / (rho * math.pi * R ** 2 * (om * R) ** 2) if flight.density_kg_m3 > 0 else 0.0
+            self._lam0_init = glauert_uniform_inflow(ct0, self.mu, self.mu_z) if ct0 > 0 else 0.0
+        self.reset()
+
+    def _element_properties(self, n_elements: int, element_spacing: str, lift_mode: str) -> tuple:
+        """The blade elements (RotorModel.el: radii, widths, chord, twist, airfoil, swept tip), the packed
+        airfoil tables and the stall onsets on the uniform Mach grid. Returns (el, fast table, crit, crit_neg)."""
+        preset, bl, R = self.preset, self.preset.blade, self.radius_m
+        edges = element_edges(preset.rotor.root_cutout_m, R, n_elements, element_spacing)
         r_el = 0.5 * (edges[1:] + edges[:-1])
         dr = np.diff(edges)
         x = r_el / R
@@ -349,6 +391,15 @@ class Simulator:
         self.swept_elements = swept
         self.r_el_m = r_el
 
+        return el, ft, crit, crit_neg
+
+    def _pack_model(self, model, el, ft, crit, crit_neg, const, structural_damping: float) -> RotorModel:
+        """The kernel's shared parameters: the basis shapes at the elements and at the output stations, the
+        structural quadrature (gravity and force summation) and the modal damping, with ``const``."""
+        preset, bl, rot, bs = self.preset, self.preset.blade, self.preset.rotor, self.basis
+        R, e, r_el = self.radius_m, rot.hinge_offset_m, self.r_el_m
+        nf, nl, nt = bs.n_f, bs.n_l, bs.n_t
+
         def rows(r, motion, der=0):
             return interpolation_matrix(model, np.atleast_1d(np.asarray(r, float)), motion, der)
 
@@ -372,31 +423,11 @@ class Simulator:
         dmat = np.diag(2.0 * structural_damping * omega_n)
         dmat[lcols, lcols] += rot.lag_damper_Nms_per_rad * np.outer(bs.h_lag, bs.h_lag)
 
-        const = np.zeros(K.N)
-        const[K.OMEGA], const[K.RADIUS] = om, R
-        const[K.N_BLADES], const[K.INFLOW], const[K.LOCK] = nb, infl, lock_code
-        const[K.BETA_REF], const[K.C_MAX] = self.beta_ref_rad, max(self.c_max, 1e-9)
-        const[K.TAU_BLEED] = lk.bleed_time_constant_s
-        const[K.LIFT_MODE] = 1.0 if lift_mode == "linear" else 0.0
-        const[K.LIFT_SLOPE], const[K.CD0], const[K.TIP_LOSS] = lift_slope, cd0, 1.0 if tip_loss else 0.0
-        const[K.E], const[K.K_PITCH] = e, rot.pitch_link_stiffness_Nm_per_rad
-        const[K.N_F], const[K.N_L], const[K.N_T] = nf, nl, nt
-        const[K.R054] = 0.54 * R
-        const[K.HINGED] = 1.0 if rot.hub_type == "articulated" else 0.0
-        const[K.MAX_DEFL] = 0.5 * R
-        const[K.N_QS] = bs.n_qs
-        self.tip_speed_m_s = om * R
-        self.gravity = bool(gravity)
-        self.fl = np.zeros(F.N)
-        pack_flight(self.fl, self.tip_speed_m_s, flight.speed_m_s, flight.density_kg_m3, flight.speed_of_sound_m_s,
-                    flight.controls(), self.gravity)
-        self.mu, self.mu_z = float(self.fl[F.MU]), float(self.fl[F.MU_Z])
-
         def c(a):
             return np.ascontiguousarray(a, dtype=np.float64)
 
         # mode shapes at the elements stored (n_modes, n_el): rows contiguous over the elements
-        self.model = RotorModel(
+        return RotorModel(
             const=c(const), el=c(el), phi_w=c(phw.T), phi_w_slope=c(phws.T), phi_v=c(phv.T), phi_t=c(pht.T),
             omega2=c(bs.omega2), g_root=c(bs.g), damping=c(dmat), weight_per_g=c(qgrav1), af_table=c(ft.tab),
             af_grid=c([ft.alpha0_rad, ft.inv_dalpha, ft.inv_dmach]), alpha_crit=c(crit), alpha_crit_neg=c(crit_neg),
@@ -404,21 +435,6 @@ class Simulator:
             phi_v_tip=c(rows(R, "lag")[0] @ sh[:, lcols]), phi_t_tip=c(rows(R, "torsion")[0] @ sh[:, tcols]),
             phi_t_root=c(rows(e, "torsion")[0] @ sh[:, tcols]), phi_w_054=c(rows(0.54 * R, "flap")[0] @ sh[:, fcols]),
             **modal_mass_integrals(rs, ms, phw_s, 0.54 * R))
-        self.n_q = bs.n_q
-        self.n_y = state_size(nb, self.n_q)
-        level, start, end, ramp, fade = sector_law_params(preset, self.c_max, om)
-        #: the preset's sector law at C_max, switched on at t = 0 (Simulator.run moves the switch-on time)
-        self.sector_law = SectorLawParams(float(level), float(start), float(end), float(ramp), float(fade), 0.0)
-        #: the lock actuator between command and blade (preset data)
-        self.actuator = ActuatorParams(float(lk.rate_limit_Nm_per_rad_per_s), float(lk.lag_time_constant_s))
-        if infl == 0:
-            self._lam0_init = float(prescribed_inflow)
-        else:
-            weight = preset.helicopter.mass_kg * G0
-            rho = max(flight.density_kg_m3, 1e-9)
-            ct0 = weight / (rho * math.pi * R ** 2 * (om * R) ** 2) if flight.density_kg_m3 > 0 else 0.0
-            self._lam0_init = glauert_uniform_inflow(ct0, self.mu, self.mu_z) if ct0 > 0 else 0.0
-        self.reset()
 
     def _check_step_stability(self, stiffness: float, name: str, value: float) -> None:
         """RK4's stability limit on the imaginary axis is |ω Δt| < 2.83 (kept below 2.5) for the stiffest
