@@ -50,19 +50,8 @@ ALLOWED: dict[str, set[str]] = {
 
 MAX_MODULE_LINES = 600
 MAX_FUNCTION_LINES = 120
-#: offenders of the size rule known when the rule came in (restructure issue): any other offender fails
-#: the test at once; while any of these remain it is an expected failure that lists them.
-#: Being split now: kernel.py / rotor_eval (the Ritz basis into physics/basis.py), envs/rotor_sles.py.
-#: Not being split (owners: split, or give the reason on a "Size:" line): the rest.
-KNOWN_SIZE_OFFENDERS = {
-    "rotor_env/physics/kernel.py: module",
-    "rotor_env/physics/kernel.py: rotor_eval",
-    "rotor_env/envs/rotor_sles.py: module",
-    "rotor_env/physics/airfoils.py: module",
-    "rotor_env/physics/structure.py: module",
-    "rotor_env/sim/trim.py: module",
-    "rotor_env/sim/simulator.py: Simulator.__init__",
-}
+#: offenders of the size rule without a written reason: none since the restructure; the rule now holds as is
+KNOWN_SIZE_OFFENDERS: set[str] = set()
 
 _DOTTED = re.compile(r"(?:agents|validation|rotor_env)(?:\.[A-Za-z_]\w*)*(?::[A-Za-z_][\w.]*)?")
 

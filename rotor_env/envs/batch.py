@@ -14,9 +14,9 @@ import numpy as np
 from ..config import Preset, check_choice, check_number
 from ..physics.atmosphere import isa
 from ..physics.constants import KMH_PER_M_S, RHO_SL_KG_M3
-from ..physics.kernel import work_shape
 from ..physics.layout import flight as F
 from ..physics.loads import BL, EL, ROT
+from ..physics.phases import work_shape
 from ..sim import trim_cache as cache
 from ..sim.pilot import DEFAULT_MAX_STEP_RAD, control_update
 from ..sim.simulator import FlightCondition, Simulator, pack_flight

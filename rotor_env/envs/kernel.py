@@ -40,12 +40,13 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit, prange
 
-from ..physics.kernel import check_state, record_loads, rk4_stages, rotor_eval, stall_angles_fast
+from ..physics.kernel import check_state, record_loads, rk4_stages, rotor_eval
 from ..physics.layout import blade as BL
 from ..physics.layout import element_out as EL
 from ..physics.layout import model as K
 from ..physics.layout import rotor as ROT
 from ..physics.locks import actuator_step
+from ..physics.phases import stall_angles_fast
 
 __all__ = ["BatchState", "BatchScratch", "BatchOutputs", "ACC_STALL", "ACC_STALL_TOTAL", "ACC_STALL_NEG",
            "ACC_REVERSE", "ACC_PEAK0", "acc_size", "OBS_PER_BLADE", "OBS_HUB", "OP_N", "advance_batch",

@@ -1,5 +1,11 @@
 """Airfoil tables in the C81 style (c_l, c_d, c_m against α and Mach) and their jitted lookup.
 
+Size: about 650 lines, over the project's ~600: one data flow from the file to the kernel's lookup,
+kept in one module on purpose. The file rules checked on load are what the lookup's wrapping and clamping
+rely on (periodic ±180° rows, Mach range), and the jitted :func:`lookup` and the NumPy
+:func:`lookup_numpy` must stay side by side to stay the same surface; a third of the lines are the
+error messages that name the file, the field and the allowed range.
+
 Data flow: ``data/airfoils/NAME.csv`` (or a user's own file, same format) ─► :func:`load_airfoil` ─►
 :class:`AirfoilTable` (validated, read-only arrays) ─► :func:`pack_airfoils` (all airfoils of a rotor on
 one uniform α grid and one Mach grid) ─► :class:`PackedAirfoils` (flat contiguous float64 arrays) ─►
@@ -34,11 +40,6 @@ Bad input: the Python-level functions raise :class:`~rotor_env.config.ConfigErro
 the field; the jitted kernels return NaN instead of raising (a raise path costs ~25 ns per call in the
 caller's loop, see the performance notes below and docs/airfoils.md).
 
-Length (about 640 lines, over the project's ~600): one data flow from the file to the kernel's lookup,
-kept in one module on purpose. The file rules checked on load are what the lookup's wrapping and clamping
-rely on (periodic ±180° rows, Mach range), and the jitted :func:`lookup` and the NumPy
-:func:`lookup_numpy` must stay side by side to stay the same surface; a third of the lines are the
-error messages that name the file, the field and the allowed range.
 """
 
 from __future__ import annotations

@@ -25,7 +25,6 @@ from ..physics.atmosphere import G0, isa
 from ..physics.basis import RitzBasis, basis_flap_frequencies, build_basis
 from ..physics.inflow import glauert_uniform_inflow, inflow_model_code
 from ..physics.kernel import (
-    CRIT_DMACH,
     LAW_HOLD,
     LAW_SECTOR,
     ActuatorParams,
@@ -34,13 +33,13 @@ from ..physics.kernel import (
     rk4_advance,
     rotor_eval,
     state_size,
-    work_shape,
 )
 from ..physics.layout import element as E
 from ..physics.layout import flight as F
 from ..physics.layout import model as K
 from ..physics.loads import BL, EL, ROT, periodicity
 from ..physics.locks import lock_model_code, sector_law_params
+from ..physics.phases import CRIT_DMACH, work_shape
 from ..physics.structure import build_fe_model, interpolation_matrix
 
 __all__ = ["FlightCondition", "Simulator", "pack_flight", "CONTROL_NAMES", "SimResult", "SimulationDiverged",

@@ -20,9 +20,10 @@ import pytest
 
 from rotor_env.config import load_preset
 from rotor_env.physics.aero import atan2_fast, prandtl_tip_loss
-from rotor_env.physics.kernel import record_loads, rotor_eval, work_shape
+from rotor_env.physics.kernel import record_loads, rotor_eval
 from rotor_env.physics.layout import element as E
 from rotor_env.physics.loads import BL, EL, ROT
+from rotor_env.physics.phases import work_shape
 from rotor_env.physics.reference_numpy import reference_rotor, rotor_rhs_numpy
 from rotor_env.sim.simulator import FlightCondition, Simulator
 

@@ -1,0 +1,532 @@
+"""The phases of the rotor right-hand side (rotor_env.physics.kernel.rotor_eval) and of its recorded outputs
+(record_loads), and the layout of their scratch ``work``.
+
+Each phase is an inlined numba function called ONCE per evaluation, in straight-line code, that loops over the
+blades itself (Brax-style: arrays through pure phase functions). Why not one helper per blade: an inlined
+helper with array arguments called inside the blade loop (or on both arms of a branch) leaves NRT increments
+and decrements that numba's reference-count pruning cannot remove (measured: 57-110 per evaluation, 20-50 %
+slower); called once at the top level they are pruned (tests/physics/test_kernel.py guards the count). For the
+same reason the phases avoid branches around array accesses (loops with data-dependent trip counts, selects).
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from .aero import atan2_fast, linear_element_loads, lookup_fast, tip_loss_exponent, tip_loss_from_exponent
+from .layout import blade as BL
+from .layout import element as E
+from .layout import element_out as EL
+from .layout import flight as F
+from .layout import model as K
+from .loads import stall_flags
+
+CRIT_DMACH = 0.0025      # Mach step of the resampled stall-onset table (RotorModel.alpha_crit)
+
+# Scratch ``work`` (N_WORK, n_blades, n_wide), n_wide = max(n_el, BS_N) (:func:`work_shape`): rows of per-element
+# values, per blade (blade-independent rows use blade 0), contiguous over the elements so that the element loops
+# vectorise; row W_BLADE holds per-blade scalars carried between the phases (slots BS_*).
+W_TIPF, W_R, W_OMR, W_TW, W_HQ = 0, 1, 2, 3, 4                     # Prandtl factor, r, Ω r, twist, ½ρc·dr
+W_SLOPE, W_RATE, W_LAG_RATE, W_TWIST_EL = 5, 6, 7, 8               # Σ φ_w' q, Σ φ_w q̇, Σ φ_v q̇, Σ φ_φ q
+W_FZ, W_FX, W_M = 9, 10, 11                                        # element loads (× dr)
+W_UT, W_UP, W_ALPHA, W_U, W_UN = 12, 13, 14, 15, 16                # velocities, α, |U|, swept U_N
+W_BLADE = 17                                                       # per-blade scalars (BS_*)
+N_WORK = 18
+# slots of the W_BLADE row: the lock phase's β, M_lock, q_s; the blade's aerodynamic sums Σ F_z, Σ F_z r, Σ F_z and
+# Σ F_z r beyond 0.54 R, Σ F_x, Σ F_x r and radial force; its inertia sums (Σ F_i, Σ F_i r, both beyond 0.54 R,
+# centrifugal moments at the root and at 0.54 R, centrifugal radial force); tip flap, lag, torsion, root torsion
+BS_BETA, BS_M_LOCK, BS_QS = 0, 1, 2
+BS_SFZ, BS_SFZR, BS_SFZ54, BS_SFZR54, BS_SFX, BS_SFXR, BS_SRAD = 3, 4, 5, 6, 7, 8, 9
+BS_SIN, BS_SIN_R, BS_SIN54, BS_SIN54_R, BS_CF_M0, BS_CF_M54, BS_CF_RAD = 10, 11, 12, 13, 14, 15, 16
+BS_W_TIP, BS_V_TIP, BS_PHI_TIP, BS_PHI_ROOT = 17, 18, 19, 20
+BS_N = 21
+
+
+def work_shape(n_blades: int, n_el: int) -> tuple[int, int, int]:
+    """Shape of the ``work`` scratch of :func:`rotor_eval` for ``n_blades`` blades of ``n_el`` elements."""
+    return (N_WORK, n_blades, max(n_el, BS_N))
+
+
+@njit(cache=True)
+def stall_angles_fast(crit, crit_neg, i_af, mach):
+    """(α_crit(M), α_crit,neg(M)), rad, from the uniform Mach resampling of the airfoils' stall onsets made
+    by the simulator (``CRIT_DMACH`` steps from M = 0, held beyond the ends). The resampling grid
+    contains every Mach node of the shipped tables, so it equals airfoils.stall_onset exactly there and,
+    the onset being linear between nodes, everywhere."""
+    n = crit.shape[1]
+    x = mach / CRIT_DMACH
+    if not x > 0.0:          # also NaN: clamped, never an out-of-range index
+        return crit[i_af, 0], crit_neg[i_af, 0]
+    i = int(x)
+    if i >= n - 1:
+        return crit[i_af, n - 1], crit_neg[i_af, n - 1]
+    f = x - i
+    return (crit[i_af, i] + f * (crit[i_af, i + 1] - crit[i_af, i]),
+            crit_neg[i_af, i] + f * (crit_neg[i_af, i + 1] - crit_neg[i_af, i]))
+
+
+@njit(cache=True, inline="always")
+def _azimuth(b, om, t, nb, cp, sp, c_step, s_step):
+    """(ψ, cos ψ, sin ψ) of blade ``b`` from blade b−1's: blade b = blade b−1 turned by 2π/N_b, one rotation
+    instead of a sin and a cos (error ~b ulp); every phase walks the blades in order, so all see the same values."""
+    psi = om * t + 2.0 * math.pi * b / nb
+    if b == 0:
+        return psi, math.cos(psi), math.sin(psi)
+    return psi, cp * c_step - sp * s_step, sp * c_step + cp * s_step
+
+
+@njit(cache=True, inline="always")
+def _element_constants(el, om, R, rho, nb, lam_mean, tl, work):
+    """Per-element constants of this evaluation (row of blade 0): r, Ω r, twist, ½ρc·dr and the Prandtl factor
+    (the same on every blade: disk-mean inflow)."""
+    n_el = el.shape[0]
+    for j in range(n_el):
+        r = el[j, E.R]
+        work[W_R, 0, j] = r
+        work[W_OMR, 0, j] = om * r
+        work[W_TW, 0, j] = el[j, E.TWIST]
+        work[W_HQ, 0, j] = 0.5 * rho * el[j, E.CHORD] * el[j, E.DR]     # ½ρc·dr: loads per element
+        work[W_TIPF, 0, j] = tip_loss_exponent(r / R, nb, lam_mean) if tl else 1.0
+    for j in range(n_el if tl else 0):       # the acos part of aero.prandtl_tip_loss, vectorised
+        work[W_TIPF, 0, j] = tip_loss_from_exponent(work[W_TIPF, 0, j])
+
+
+@njit(cache=True, inline="always")
+def _blade_motion(y, dy, nb, nq, nd, nf, nl, nt, phw, phws, phv, pht, work):
+    """q̇ into dy, and every blade's motion at the elements from the modal state: flap slope Σ φ_w' q, flap rate
+    Σ φ_w q̇, lag rate Σ φ_v q̇ and elastic torsion Σ φ_φ q (contiguous rows: vectorised over the elements)."""
+    n_el = phw.shape[1]
+    stride = 2 * nq + 1
+    for b in range(nb):
+        o = b * stride
+        for k in range(nq):
+            dy[o + k] = y[o + nq + k]
+        for j in range(n_el):
+            work[W_SLOPE, b, j] = 0.0
+            work[W_RATE, b, j] = 0.0
+            work[W_LAG_RATE, b, j] = 0.0
+            work[W_TWIST_EL, b, j] = 0.0
+        for k in range(nd):
+            qk = y[o + k]
+            qdk = y[o + nq + k]
+            for j in range(n_el):
+                work[W_SLOPE, b, j] += phws[k, j] * qk
+                work[W_RATE, b, j] += phw[k, j] * qdk
+        for k in range(nl):
+            qdk = y[o + nq + nf + k]
+            for j in range(n_el):
+                work[W_LAG_RATE, b, j] += phv[k, j] * qdk
+        for k in range(nt):
+            qk = y[o + nf + nl + k]
+            for j in range(n_el):
+                work[W_TWIST_EL, b, j] += pht[k, j] * qk
+
+
+@njit(cache=True, inline="always")
+def _element_kinematics(n_run, nb, n_el, t, fl, om, R, infl, lam0, kx, ky, work):
+    """U_T, U_P, α and |U| of every element of the first ``n_run`` blades (nb, or 0 with linear lift; seed 001
+    eq. 2). Inflow λ = μ_z + λ0 + λ0 (k_x cos ψ + k_y sin ψ) r/R (Drees; without the harmonic for the others).
+    No call and no branch in the element loop (atan2_fast, selects), so LLVM vectorises it (atan2 was ~1/5 of an
+    evaluation as a libm call)."""
+    tip = om * R
+    c_step = math.cos(2.0 * math.pi / nb)
+    s_step = math.sin(2.0 * math.pi / nb)
+    cp = 1.0
+    sp = 0.0
+    for b in range(n_run):
+        psi, cp, sp = _azimuth(b, om, t, nb, cp, sp, c_step, s_step)
+        th_ctrl = fl[F.THETA75] + fl[F.THETA1C] * cp + fl[F.THETA1S] * sp
+        lam_a = fl[F.MU_Z] + lam0 if infl != 0 else lam0
+        lam_b = lam0 * (kx * cp + ky * sp) / R if infl == 2 else 0.0
+        vcs = fl[F.V_INPLANE] * sp
+        ur = fl[F.V_INPLANE] * cp
+        for j in range(n_el):
+            ut = work[W_OMR, 0, j] + vcs - work[W_LAG_RATE, b, j]
+            up = (lam_a + lam_b * work[W_R, 0, j]) * tip + work[W_RATE, b, j] + ur * work[W_SLOPE, b, j]
+            a = th_ctrl + work[W_TW, 0, j] + work[W_TWIST_EL, b, j] - atan2_fast(up, ut)
+            # |θ| < π/2 and atan2 ∈ (−π, π]: one shift to [−π, π) is enough
+            a = a - 2.0 * math.pi if a >= math.pi else a
+            a = a + 2.0 * math.pi if a < -math.pi else a
+            work[W_UT, b, j] = ut
+            work[W_UN, b, j] = ut
+            work[W_UP, b, j] = up
+            work[W_ALPHA, b, j] = a
+            work[W_U, b, j] = math.sqrt(ut * ut + up * up)
+
+
+@njit(cache=True, inline="always")
+def _swept_tip(n_run, nb, j_sw, t, fl, om, el, work):
+    """Swept tip (seed 000 sec. 5.3; simple sweep theory, Leishman, Principles of Helicopter Aerodynamics,
+    ch. 7): the section sees the in-plane component normal to its swept quarter-chord line, U_N = U_T cos Λ −
+    U_R sin Λ (U_R outward; the component along the line is dropped, as U_R is on a straight blade), so Mach,
+    dynamic pressure and inflow angle come from (U_N, U_P); the sections are the preset's streamwise ones, so
+    the normal-section pitch is atan(tan θ / cos Λ). Straight elements (j < j_sw) are not touched."""
+    c_step = math.cos(2.0 * math.pi / nb)
+    s_step = math.sin(2.0 * math.pi / nb)
+    cp = 1.0
+    sp = 0.0
+    for b in range(n_run):
+        psi, cp, sp = _azimuth(b, om, t, nb, cp, sp, c_step, s_step)
+        th_ctrl = fl[F.THETA75] + fl[F.THETA1C] * cp + fl[F.THETA1S] * sp
+        ur = fl[F.V_INPLANE] * cp
+        for j in range(j_sw, el.shape[0]):
+            cs = el[j, E.SWEEP_COS]
+            un = work[W_UT, b, j] * cs - ur * el[j, E.SWEEP_SIN]
+            up = work[W_UP, b, j]
+            th_n = math.atan(math.tan(th_ctrl + work[W_TW, 0, j] + work[W_TWIST_EL, b, j]) / cs)
+            a = th_n - atan2_fast(up, un)
+            a = a - 2.0 * math.pi if a >= math.pi else a
+            a = a + 2.0 * math.pi if a < -math.pi else a
+            work[W_UN, b, j] = un
+            work[W_ALPHA, b, j] = a
+            work[W_U, b, j] = math.sqrt(un * un + up * up)
+
+
+@njit(cache=True, inline="always")
+def _element_loads_table(n_run, inv_a, el, tab, af_grid, work):
+    """The table lookup and the sectional loads of the first ``n_run`` blades (with ½ρc·dr per element
+    precomputed); independent elements, so their lookups overlap in the pipeline. Swept: the in-plane force acts
+    normal to the quarter-chord line, so F_x (against rotation) is its cos Λ part (the sin Λ part points inboard:
+    the hub sums); the section moment (about the swept line, normal chord c cos Λ over the length dr / cos Λ) has
+    the cos² Λ part about the feathering axis, and the lift at the aerodynamic centre, e_ac aft of that axis,
+    adds −F_z e_ac (nose-down). cos Λ = 1, e_ac = 0 on a straight element: exact."""
+    for b in range(n_run):
+        for j in range(el.shape[0]):
+            un = work[W_UN, b, j]
+            up = work[W_UP, b, j]
+            u = work[W_U, b, j]
+            cl, cd, cm = lookup_fast(tab, af_grid[0], af_grid[1], af_grid[2], int(el[j, E.AF]), work[W_ALPHA, b, j],
+                                     u * inv_a)
+            cl *= work[W_TIPF, 0, j]
+            q = work[W_HQ, 0, j] * u
+            fz = q * (cl * un - cd * up)
+            work[W_FZ, b, j] = fz
+            cs = el[j, E.SWEEP_COS]
+            work[W_FX, b, j] = q * (cl * up + cd * un) * cs
+            work[W_M, b, j] = q * u * el[j, E.CHORD] * cm * (cs * cs) - fz * el[j, E.AC_AFT]
+
+
+@njit(cache=True, inline="always")
+def _element_loads_linear(n_run, nb, t, fl, om, R, infl, lam0, kx, ky, el, a_lin, cd0, work):
+    """Linear-lift element loads of the first ``n_run`` blades (nb with lift_mode 'linear', else 0; the validation
+    switch: c_l = a α, c_d = c_d0, aero.linear_element_loads)."""
+    tip = om * R
+    rho = fl[F.RHO]
+    inv_a = 1.0 / fl[F.A_SOUND]
+    c_step = math.cos(2.0 * math.pi / nb)
+    s_step = math.sin(2.0 * math.pi / nb)
+    cp = 1.0
+    sp = 0.0
+    for b in range(n_run):
+        psi, cp, sp = _azimuth(b, om, t, nb, cp, sp, c_step, s_step)
+        th_ctrl = fl[F.THETA75] + fl[F.THETA1C] * cp + fl[F.THETA1S] * sp
+        lam_a = fl[F.MU_Z] + lam0 if infl != 0 else lam0
+        lam_b = lam0 * (kx * cp + ky * sp) / R if infl == 2 else 0.0
+        vcs = fl[F.V_INPLANE] * sp
+        ur = fl[F.V_INPLANE] * cp
+        for j in range(el.shape[0]):
+            r = work[W_R, 0, j]
+            ut = work[W_OMR, 0, j] + vcs - work[W_LAG_RATE, b, j]
+            up = (lam_a + lam_b * r) * tip + work[W_RATE, b, j] + ur * work[W_SLOPE, b, j]
+            theta = th_ctrl + work[W_TW, 0, j] + work[W_TWIST_EL, b, j]
+            fz, fx, mphi, alpha, mach = linear_element_loads(ut, up, theta, el[j, E.CHORD], rho, inv_a, a_lin, cd0,
+                                                             work[W_TIPF, 0, j])
+            work[W_UT, b, j] = ut
+            work[W_ALPHA, b, j] = alpha
+            work[W_U, b, j] = mach * fl[F.A_SOUND]
+            work[W_FZ, b, j] = fz * el[j, E.DR]
+            work[W_FX, b, j] = fx * el[j, E.DR]
+            work[W_M, b, j] = mphi * el[j, E.DR]
+
+
+@njit(cache=True, inline="always")
+def _generalised_forces(dy, nb, nq, nf, nl, nt, phw, phv, pht, work):
+    """Projections of the element loads on the basis (into the q̈ slots, before the structural terms); Σ F_z of
+    each blade into its W_BLADE slot. Returns the thrust Σ_b Σ_e F_z."""
+    n_el = phw.shape[1]
+    stride = 2 * nq + 1
+    thrust = 0.0
+    for b in range(nb):
+        o = b * stride
+        sfz = 0.0
+        for j in range(n_el):
+            sfz += work[W_FZ, b, j]
+        work[W_BLADE, b, BS_SFZ] = sfz
+        thrust += sfz
+        for k in range(nf):
+            acc = 0.0
+            for j in range(n_el):
+                acc += phw[k, j] * work[W_FZ, b, j]
+            dy[o + nq + k] = acc
+        for k in range(nl):
+            acc = 0.0
+            for j in range(n_el):
+                acc += phv[k, j] * work[W_FX, b, j]
+            dy[o + nq + nf + k] = acc
+        for k in range(nt):
+            acc = 0.0
+            for j in range(n_el):
+                acc += pht[k, j] * work[W_M, b, j]
+            dy[o + nq + nf + nl + k] = acc
+    return thrust
+
+
+@njit(cache=True, inline="always")
+def _lock_moments(y, dy, c_b, nb, nq, nd, nqs, lock, g_nrm, beta_ref, c_max, tau_bleed, gvec, kdiag, qgrav1, work):
+    """Every blade's lock moment; β, M_lock and q_s into its W_BLADE slots. The quasi-static flap vector (n_qs = 1: the
+    root-curvature constraint vector, ~12-18/rev, whose inertia and own aerodynamic feedback are dropped) is
+    solved from its static equation (static condensation).
+    lock 0, spring about the reference angle (seed 000 eq. 5): M_lock = −C_b (β − β_ref), algebraic (its state
+    slot stays 0). lock 1, hydraulic (rotor_env.physics.locks): the moment is a state, dM/dt = −C_b β̇ −
+    (1 − C_b/C_max)⁺ M/τ (the valve freezes the hinge at the angle it has when it closes; the bleed relaxes the
+    held moment)."""
+    stride = 2 * nq + 1
+    for b in range(nb):
+        o = b * stride
+        cbb = c_b[b]
+        beta_d = 0.0
+        betad_d = 0.0
+        for k in range(nd):
+            beta_d += gvec[k] * y[o + k]
+            betad_d += gvec[k] * y[o + nq + k]
+        # both lock models, then a select: no branch around array accesses (see the phases' note); the loop runs
+        # over the quasi-static vector (n_qs = 0 or 1)
+        # spring about the reference angle: M = −C_b (β − β_ref), algebraic (its state slot stays 0)
+        qs_s = 0.0
+        beta_s = beta_d
+        # hydraulic: the moment is a state, dM/dt = −C_b β̇ − (1 − C_b/C_max)⁺ M/τ
+        m_h = y[o + 2 * nq]
+        bleed = max(1.0 - cbb / c_max, 0.0) * m_h / tau_bleed
+        qs_h = 0.0
+        beta_h = beta_d
+        betad_h = betad_d
+        for s in range(nd, nd + nqs):
+            gs = gvec[s]
+            g_s = dy[o + nq + s] + g_nrm * qgrav1[s]
+            qs_s = (g_s - cbb * gs * (beta_d - beta_ref)) / (kdiag[s] + cbb * gs * gs)
+            beta_s = beta_d + gs * qs_s
+            qs_h = (g_s + gs * m_h) / kdiag[s]
+            beta_h = beta_d + gs * qs_h
+            # d/dt of the static equation with the aerodynamic rate neglected: ω_s² q̇_s = g_s dM/dt
+            betad_h = betad_d + gs * (gs * (-cbb * betad_d - bleed) / (kdiag[s] + cbb * gs * gs))
+        spring = lock == 0
+        qs = qs_s if spring else qs_h
+        beta = beta_s if spring else beta_h
+        m_lock = -cbb * (beta_s - beta_ref) if spring else m_h
+        dy[o + 2 * nq] = 0.0 if spring else -cbb * betad_h - bleed
+        work[W_BLADE, b, BS_BETA] = beta
+        work[W_BLADE, b, BS_M_LOCK] = m_lock
+        work[W_BLADE, b, BS_QS] = qs
+
+
+@njit(cache=True, inline="always")
+def _structural_terms(y, dy, nb, nq, nd, nf, g_nrm, kdiag, dmat, qgrav1, gvec, work):
+    """q̈ = Q − K q − D q̇ + Q_g + g M_lock of every blade over the dynamic coordinates (quasi-static slots stay 0),
+    with M_lock from the lock phase."""
+    stride = 2 * nq + 1
+    for b in range(nb):
+        o = b * stride
+        m_lock = work[W_BLADE, b, BS_M_LOCK]
+        # three loops, not branches in one (see the phases' note): dynamic flap (weight and lock terms), the
+        # quasi-static slots (stay 0 in the state: the value is q_s), lag and torsion
+        for k in range(nd):
+            acc = dy[o + nq + k] - kdiag[k] * y[o + k]
+            for m in range(nq):
+                acc -= dmat[k, m] * y[o + nq + m]
+            dy[o + nq + k] = acc + (g_nrm * qgrav1[k] + gvec[k] * m_lock)
+        for k in range(nd, nf):
+            dy[o + k] = 0.0
+            dy[o + nq + k] = 0.0
+        for k in range(nf, nq):
+            acc = dy[o + nq + k] - kdiag[k] * y[o + k]
+            for m in range(nq):
+                acc -= dmat[k, m] * y[o + nq + m]
+            dy[o + nq + k] = acc
+
+
+@njit(cache=True, inline="always")
+def _record_elements(n_run, nb, t, om, tip, inv_a, r054, el, a_crit, a_crit_neg, out_el, work):
+    """Recorded per-element outputs of the first ``n_run`` blades (nb when recording, else 0): α, margin, Mach,
+    U_T/ΩR, stall flags (the ONE stall metric, rotor_env.physics.loads); each blade's aerodynamic moment and force
+    sums into its W_BLADE slots. Returns the stall-area sums (area, retreating, any ψ, negative, reverse flow)."""
+    area_sum = 0.0
+    st_ret = 0.0
+    st_tot = 0.0
+    st_neg = 0.0
+    st_rev = 0.0
+    c_step = math.cos(2.0 * math.pi / nb)
+    s_step = math.sin(2.0 * math.pi / nb)
+    cp = 1.0
+    sp = 0.0
+    for b in range(n_run):
+        psi, cp, sp = _azimuth(b, om, t, nb, cp, sp, c_step, s_step)
+        sfzr = 0.0
+        sfz54 = 0.0
+        sfzr54 = 0.0
+        sfx = 0.0
+        sfxr = 0.0
+        srad = 0.0
+        for j in range(el.shape[0]):
+            r = work[W_R, 0, j]
+            fz = work[W_FZ, b, j]
+            fx = work[W_FX, b, j]
+            ut = work[W_UT, b, j]
+            alpha = work[W_ALPHA, b, j]
+            mach = work[W_U, b, j] * inv_a
+            sfzr += fz * r
+            if r > r054:
+                sfz54 += fz
+                sfzr54 += fz * r
+            sfx += fx
+            sfxr += fx * r
+            srad -= fz * work[W_SLOPE, b, j] + fx * (el[j, E.SWEEP_SIN] / el[j, E.SWEEP_COS])
+            ac, acn = stall_angles_fast(a_crit, a_crit_neg, int(el[j, E.AF]), mach)
+            flags = stall_flags(alpha, ac, acn, ut / tip, sp)
+            wa = el[j, E.AREA]
+            area_sum += wa
+            if flags & 1:
+                st_ret += wa
+            if flags & 2:
+                st_tot += wa
+            if flags & 4:
+                st_neg += wa
+            if flags & 8:
+                st_rev += wa
+            out_el[b, j, EL.ALPHA] = alpha
+            out_el[b, j, EL.MARGIN] = ac - alpha
+            out_el[b, j, EL.MACH] = mach
+            out_el[b, j, EL.UT] = ut / tip
+            out_el[b, j, EL.FLAGS] = flags
+        work[W_BLADE, b, BS_SFZR] = sfzr
+        work[W_BLADE, b, BS_SFZ54] = sfz54
+        work[W_BLADE, b, BS_SFZR54] = sfzr54
+        work[W_BLADE, b, BS_SFX] = sfx
+        work[W_BLADE, b, BS_SFXR] = sfxr
+        work[W_BLADE, b, BS_SRAD] = srad
+    return area_sum, st_ret, st_tot, st_neg, st_rev
+
+
+@njit(cache=True, inline="always")
+def _record_inertia(n_run, y, dy, nq, nd, nf, nl, nt, nqs, gn, om, mass_moments, modal_mass, tip_w, tip_v, tip_t,
+                    root_t, phw_054, work):
+    """Force summation, structural part, of the first ``n_run`` blades (nb when recording, else 0): inertia and
+    weight at the structural quadrature points and the centrifugal relief (Σ F_i, Σ F_i r, both beyond 0.54 R,
+    centrifugal moments at the root and at 0.54 R, radial force), and the tip deflections, into the W_BLADE slots.
+    The sums are linear in q and q̈, so the model's modal integrals give them (RotorModel.mass_moments,
+    .modal_mass; tests/physics/test_kernel.py checks them against the direct quadrature)."""
+    q_m0, q_m1, q_m0_54, q_m1_54 = mass_moments[0], mass_moments[1], mass_moments[2], mass_moments[3]
+    stride = 2 * nq + 1
+    for b in range(n_run):
+        o = b * stride
+        qs = work[W_BLADE, b, BS_QS]
+        w054 = 0.0
+        w_tip = 0.0
+        for k in range(nd):
+            w054 += phw_054[k] * y[o + k]
+            w_tip += tip_w[k] * y[o + k]
+        if nqs == 1:
+            w054 += phw_054[nd] * qs
+            w_tip += tip_w[nd] * qs
+        cf_m0 = 0.0
+        cf_m54 = 0.0
+        s_in = gn * q_m0
+        s_in_r = gn * q_m1
+        s_in54 = gn * q_m0_54
+        s_in54_r = gn * q_m1_54
+        for k in range(nd):
+            qdd = dy[o + nq + k]
+            s_in += modal_mass[0, k] * qdd
+            s_in_r += modal_mass[1, k] * qdd
+            s_in54 += modal_mass[2, k] * qdd
+            s_in54_r += modal_mass[3, k] * qdd
+            cf_m0 += modal_mass[1, k] * y[o + k]
+            cf_m54 += modal_mass[3, k] * y[o + k]
+        if nqs == 1:
+            cf_m0 += modal_mass[1, nd] * qs
+            cf_m54 += modal_mass[3, nd] * qs
+        om2 = om * om
+        cf_m0 *= om2
+        cf_m54 = om2 * (cf_m54 - w054 * q_m1_54)
+        cf_rad = om2 * q_m1
+        v_tip = 0.0
+        for k in range(nl):
+            v_tip += tip_v[k] * y[o + nf + k]
+        phi_tip = 0.0
+        phi_root = 0.0
+        for k in range(nt):
+            phi_tip += tip_t[k] * y[o + nf + nl + k]
+            phi_root += root_t[k] * y[o + nf + nl + k]
+        work[W_BLADE, b, BS_SIN] = s_in
+        work[W_BLADE, b, BS_SIN_R] = s_in_r
+        work[W_BLADE, b, BS_SIN54] = s_in54
+        work[W_BLADE, b, BS_SIN54_R] = s_in54_r
+        work[W_BLADE, b, BS_CF_M0] = cf_m0
+        work[W_BLADE, b, BS_CF_M54] = cf_m54
+        work[W_BLADE, b, BS_CF_RAD] = cf_rad
+        work[W_BLADE, b, BS_W_TIP] = w_tip
+        work[W_BLADE, b, BS_V_TIP] = v_tip
+        work[W_BLADE, b, BS_PHI_TIP] = phi_tip
+        work[W_BLADE, b, BS_PHI_ROOT] = phi_root
+
+
+@njit(cache=True, inline="always")
+def _record_blades(n_run, nb, t, fl, c, c_b, out_bl, work):
+    """Recorded per-blade outputs of the first ``n_run`` blades (nb when recording, else 0) from the W_BLADE slots:
+    root and r/R 0.54 flapwise moments by force summation (aerodynamic minus inertia and weight minus the
+    centrifugal relief), tip deflections, the feathering-hinge moment and the hub loads of each blade. Returns the
+    rotor totals (vertical force, H, Y, roll, pitch, torque)."""
+    om = c[K.OMEGA]
+    R = c[K.RADIUS]
+    e = c[K.E]
+    r054 = c[K.R054]
+    hinged = c[K.HINGED] > 0.5
+    fz_tot = 0.0
+    h_tot = 0.0
+    y_tot = 0.0
+    roll_tot = 0.0
+    pitch_tot = 0.0
+    torque_tot = 0.0
+    c_step = math.cos(2.0 * math.pi / nb)
+    s_step = math.sin(2.0 * math.pi / nb)
+    cp = 1.0
+    sp = 0.0
+    for b in range(n_run):
+        psi, cp, sp = _azimuth(b, om, t, nb, cp, sp, c_step, s_step)
+        sfz = work[W_BLADE, b, BS_SFZ]
+        s_in = work[W_BLADE, b, BS_SIN]
+        s_z = sfz - s_in
+        if hinged:
+            m_root = -work[W_BLADE, b, BS_M_LOCK]
+        else:
+            m_root = ((work[W_BLADE, b, BS_SFZR] - e * sfz) - (work[W_BLADE, b, BS_SIN_R] - e * s_in)
+                      - work[W_BLADE, b, BS_CF_M0])
+        m54 = ((work[W_BLADE, b, BS_SFZR54] - r054 * work[W_BLADE, b, BS_SFZ54])
+               - (work[W_BLADE, b, BS_SIN54_R] - r054 * work[W_BLADE, b, BS_SIN54]) - work[W_BLADE, b, BS_CF_M54])
+        mom = e * s_z + m_root
+        f_rad = work[W_BLADE, b, BS_CF_RAD] + work[W_BLADE, b, BS_SRAD]
+        sfx = work[W_BLADE, b, BS_SFX]
+        out_bl[b, BL.PSI] = psi % (2.0 * math.pi)
+        out_bl[b, BL.BETA] = work[W_BLADE, b, BS_BETA] if hinged else work[W_BLADE, b, BS_W_TIP] / (R - e)
+        out_bl[b, BL.W_TIP] = work[W_BLADE, b, BS_W_TIP]
+        out_bl[b, BL.V_TIP] = work[W_BLADE, b, BS_V_TIP]
+        out_bl[b, BL.PHI_TIP] = work[W_BLADE, b, BS_PHI_TIP]
+        out_bl[b, BL.PITCH] = fl[F.THETA75] + fl[F.THETA1C] * cp + fl[F.THETA1S] * sp
+        out_bl[b, BL.M_ROOT] = m_root
+        out_bl[b, BL.M_054] = m54
+        out_bl[b, BL.M_HINGE] = c[K.K_PITCH] * work[W_BLADE, b, BS_PHI_ROOT]
+        out_bl[b, BL.S_Z] = s_z
+        out_bl[b, BL.ROLL] = mom * sp
+        out_bl[b, BL.PITCH_M] = -mom * cp
+        out_bl[b, BL.H] = f_rad * cp + sfx * sp
+        out_bl[b, BL.Y] = f_rad * sp - sfx * cp
+        out_bl[b, BL.TORQUE] = work[W_BLADE, b, BS_SFXR]
+        out_bl[b, BL.C_B] = c_b[b]
+        fz_tot += s_z
+        h_tot += f_rad * cp + sfx * sp
+        y_tot += f_rad * sp - sfx * cp
+        roll_tot += mom * sp
+        pitch_tot += -mom * cp
+        torque_tot += work[W_BLADE, b, BS_SFXR]
+    return fz_tot, h_tot, y_tot, roll_tot, pitch_tot, torque_tot
