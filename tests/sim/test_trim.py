@@ -23,11 +23,6 @@ V330 = 330.0 / 3.6
 
 
 @pytest.fixture(scope="module")
-def mi8():
-    return load_preset("mi8_v1")
-
-
-@pytest.fixture(scope="module")
 def trims(mi8):
     return {law: T.trim(mi8, V330, law) for law in ("hinged", "sector")}
 
