@@ -26,7 +26,7 @@ Array layout (batch index first, every array C-contiguous float64 unless named),
     drift); CMD (n, n_b) command N·m/rad; FL (n, F.N) flight records (rotor_env.physics.layout.flight: the only
     per-rotor physics parameters; the RotorModel is shared); STATUS (n,) int64.
     :class:`BatchScratch`: KB (n, 5, n_y) RK4 stages (KB[i, 0] persists: the RHS at the current state); CBW
-    (n, 3, n_b) stiffness scratch; WORK (n, *work_shape(n_b, n_el)) (rotor_env.physics.kernel.work_shape).
+    (n, 3, n_b) stiffness scratch; WORK (n, *work_shape(n_b, n_el)) (rotor_env.physics.phases.work_shape).
     :class:`BatchOutputs`: ELB (n, n_b, n_el, EL.N), BLB (n, n_b, BL.N), ROTB (n, ROT.N): outputs at the current
     state; ACC (n, ACC_N) the step's reward samples; REV (n, ROT.N + 1) running sums of the rotor channels (and
     the sample count) for the pilot's revolution means; OBS (n, n_obs) float32.

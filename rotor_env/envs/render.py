@@ -24,7 +24,7 @@ _MARGIN_FULL_RAD = math.radians(8.0)     # colour saturation of the stall margin
 
 
 class DiskRenderer:
-    """Frames of one configuration's rotors (``rotor_env.envs.rotor_sles.RotorBatch``): :meth:`record` after each step
+    """Frames of one configuration's rotors (``rotor_env.envs.batch.RotorBatch``): :meth:`record` after each step
     keeps the margins of the last revolution per azimuth bin; :meth:`frame` draws an H×W×3 uint8 image."""
 
     def __init__(self, batch, size: int = FRAME_SIZE) -> None:

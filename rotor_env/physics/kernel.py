@@ -19,7 +19,8 @@ The seams (design README: named structures of flat arrays, a thin Python object 
   controls, written by ``rotor_env.sim.simulator.pack_flight``; a batch holds one row per rotor.
 - :class:`SectorLawParams` and :class:`ActuatorParams`: the lock law of ``rk4_advance`` and the lock actuator.
 - outputs in the layouts :mod:`~rotor_env.physics.layout.element_out`, :mod:`~rotor_env.physics.layout.blade`,
-  :mod:`~rotor_env.physics.layout.rotor`; scratch rows ``W_*`` of ``work`` (N_WORK, n_el).
+  :mod:`~rotor_env.physics.layout.rotor`; the scratch ``work`` (rows ``W_*``, shape
+  ``rotor_env.physics.phases.work_shape``).
 
 :func:`rotor_eval` is the right-hand side ``dy = f(y, t, C_b)`` built from the phases of
 :mod:`rotor_env.physics.phases` (element constants, blade motion, element kinematics and the swept tip, element
@@ -134,7 +135,7 @@ def rotor_eval(y, t, c_b, fl, M, dy, work):
     :func:`record_loads`.
 
     y: (n_y,) state; t: time s (rotor azimuth of blade 0 is Ω t); c_b: (n_blades,) lock stiffness N·m/rad;
-    fl: (F.N,) flight record; M: :class:`RotorModel`; dy: (n_y,) out; work: :func:`work_shape` scratch.
+    fl: (F.N,) flight record; M: :class:`RotorModel`; dy: (n_y,) out; work: ``physics.phases.work_shape`` scratch.
     """
     c = M.const
     el = M.el

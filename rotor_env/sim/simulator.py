@@ -358,7 +358,7 @@ class Simulator:
         # r/R = 0.92, the tip section outboard)
         i_st = np.clip(np.searchsorted(st, x, side="right") - 1, 0, st.size - 1)
         i_af = np.array([names.index(bl.airfoil[i]) for i in i_st], float)
-        # stall onsets resampled on a uniform Mach grid for an O(1) lookup (blade_dynamics.stall_angles_fast)
+        # stall onsets resampled on a uniform Mach grid for an O(1) lookup (physics.phases.stall_angles_fast)
         m_fine = np.arange(0.0, float(packed.mach[-1]) + 0.5 * CRIT_DMACH, CRIT_DMACH)
         crit = np.array([np.interp(m_fine, packed.mach, packed.alpha_crit_rad[k]) for k in range(len(names))])
         crit_neg = np.array([np.interp(m_fine, packed.mach, packed.alpha_crit_neg_rad[k]) for k in range(len(names))])
