@@ -220,6 +220,9 @@ class RotorBatch:
         self.state = K.BatchState(self.Y, self.ACT, self.T0, self.NSUB, self.CMD, self.FL, self.STATUS)
         self.scratch = K.BatchScratch(self.KB, self.CBW, self.WORK)
         self.outputs = K.BatchOutputs(self.ELB, self.BLB, self.ROTB, self.ACC, self.REV, self.OBS)
+        #: the same groups as plain tuples, the form the kernels take from Python (rotor_env.envs.kernel.advance_batch)
+        self.kernel_args = (tuple(self.state), tuple(self.scratch), tuple(self.outputs), tuple(self.model),
+                            tuple(self.actuator))
         # observation parameters: scales and the stations' element pairs, weights and airfoils
         op = np.zeros(K.OP_N + 3 * len(STATIONS_R_OVER_R))
         op[K.OP_M_ALLOW_INV] = 1.0 / self.m_allow
@@ -250,7 +253,7 @@ class RotorBatch:
 
     def __getstate__(self) -> dict:
         d = self.__dict__.copy()
-        for k in ("tpl", "model", "actuator", "_advance", "WORK", "state", "scratch", "outputs"):
+        for k in ("tpl", "model", "actuator", "_advance", "WORK", "state", "scratch", "outputs", "kernel_args"):
             d.pop(k, None)
         return d
 
@@ -264,12 +267,12 @@ class RotorBatch:
         _pack_flight(self.FL[i], self.tpl, c[0], c[3], c[4], self.X[i], self.GUST[i])
 
     def _prime(self, mask: np.ndarray) -> None:
-        K.prime_batch(mask, self.dt, self.state, self.scratch, self.outputs, self.model, self.OP)
+        s, w, o, m, _ = self.kernel_args
+        K.prime_batch(mask, self.dt, s, w, o, m, self.OP)
 
     def _step_kernel(self, active: np.ndarray) -> None:
         # one env step of the rotors with active[i] (rotor_env.envs.kernel.advance_batch / advance_serial)
-        self._advance(active, self.dt, self.cfg.n_sub, self.state, self.scratch, self.outputs, self.model,
-                      self.actuator, self.OP, 1.0 / self.m_allow)
+        self._advance(active, self.dt, self.cfg.n_sub, *self.kernel_args, self.OP, 1.0 / self.m_allow)
 
     def _rotor_obs(self, idx: np.ndarray | slice) -> None:
         o = self.rotor_off + 2

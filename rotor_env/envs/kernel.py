@@ -40,7 +40,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit, prange
 
-from ..physics.kernel import check_state, record_loads, rk4_stages, rotor_eval
+from ..physics.kernel import ActuatorParams, RotorModel, check_state, record_loads, rk4_stages, rotor_eval
 from ..physics.layout import blade as BL
 from ..physics.layout import element_out as EL
 from ..physics.layout import model as K
@@ -247,14 +247,9 @@ def _env_step_one(i, dt, n_sub, S, W, O, M, actuator, OP, m_allow_inv):
 
 
 @njit(cache=True, parallel=True)
-def advance_batch(active, dt, n_sub, S, W, O, M, actuator, OP, m_allow_inv):
-    """Advance every rotor with ``active[i]`` one env step (``n_sub`` RK4 steps of ``dt`` s) and write its
-    observation. S, W, O: :class:`BatchState`, :class:`BatchScratch`, :class:`BatchOutputs`; M: the shared
-    rotor_env.physics.kernel.RotorModel; actuator: its ActuatorParams.
-
-    Rotors are independent: ``prange`` spreads them over the threads with no shared writes, and each one
-    runs the same compiled code whatever the batch size, so a batch of N reproduces N single rotors.
-    """
+def _advance_threaded(active, dt, n_sub, S, W, O, M, actuator, OP, m_allow_inv):
+    # rotors are independent: prange spreads them over the threads with no shared writes, and each one runs the
+    # same compiled code whatever the batch size, so a batch of N reproduces N single rotors
     n = S.Y.shape[0]
     for i in prange(n):
         if active[i]:
@@ -262,8 +257,21 @@ def advance_batch(active, dt, n_sub, S, W, O, M, actuator, OP, m_allow_inv):
 
 
 @njit(cache=True)
-def advance_serial(active, dt, n_sub, S, W, O, M, actuator, OP, m_allow_inv):
+def advance_batch(active, dt, n_sub, s, w, o, m, a, OP, m_allow_inv):
+    """Advance every rotor with ``active[i]`` one env step (``n_sub`` RK4 steps of ``dt`` s) on the threads and
+    write its observation. s, w, o: the fields of :class:`BatchState`, :class:`BatchScratch`,
+    :class:`BatchOutputs` as plain tuples, m of the shared rotor_env.physics.kernel.RotorModel, a of its
+    ActuatorParams (named again here: numba's dispatcher types a plain tuple of arrays in C, a NamedTuple in
+    Python, 4.6 against 8 µs a call, measured; ``RotorBatch.kernel_args``; and parfor lowering cannot build
+    the NamedTuples itself, hence the threaded body of its own)."""
+    _advance_threaded(active, dt, n_sub, BatchState(*s), BatchScratch(*w), BatchOutputs(*o), RotorModel(*m),
+                      ActuatorParams(*a), OP, m_allow_inv)
+
+
+@njit(cache=True)
+def advance_serial(active, dt, n_sub, s, w, o, m, a, OP, m_allow_inv):
     """:func:`advance_batch` without the thread pool (one rotor: no parallel-region start-up cost)."""
+    S, W, O, M, actuator = BatchState(*s), BatchScratch(*w), BatchOutputs(*o), RotorModel(*m), ActuatorParams(*a)
     n = S.Y.shape[0]
     for i in range(n):
         if active[i]:
@@ -271,9 +279,10 @@ def advance_serial(active, dt, n_sub, S, W, O, M, actuator, OP, m_allow_inv):
 
 
 @njit(cache=True)
-def prime_batch(mask, dt, S, W, O, M, OP):
+def prime_batch(mask, dt, s, w, o, m, OP):
     """Refresh the cached first stage, the outputs and the observation of the rotors with ``mask[i]`` (after a
-    reset or a control change)."""
+    reset or a control change); arguments as in :func:`advance_batch`."""
+    S, W, O, M = BatchState(*s), BatchScratch(*w), BatchOutputs(*o), RotorModel(*m)
     n = S.Y.shape[0]
     for i in range(n):
         if not mask[i]:

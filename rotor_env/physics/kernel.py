@@ -23,11 +23,11 @@ The seams (design README: named structures of flat arrays, a thin Python object 
   ``rotor_env.physics.phases.work_shape``).
 
 :func:`rotor_eval` is the right-hand side ``dy = f(y, t, C_b)`` built from the phases of
-:mod:`rotor_env.physics.phases` (element constants, blade motion, element kinematics and the swept tip, element
-loads, generalised forces, lock moments, structural terms); :func:`record_loads` fills the recorded outputs of
-the same evaluation (on recording steps only); :func:`rotor_rhs` is the pure form. With a quasi-static last flap vector
-(RitzBasis.n_qs = 1, rotor_env.physics.basis.build_basis) its state slots stay 0 and its value is solved in each
-evaluation (static condensation).
+:mod:`rotor_env.physics.phases` (element constants; blade loads: motion at the elements, kinematics, swept tip,
+sectional loads and generalised forces, blade by blade; lock moments; structural terms); :func:`record_loads`
+fills the recorded outputs of the same evaluation (on recording steps only); :func:`rotor_rhs` is the pure form.
+With a quasi-static last flap vector (RitzBasis.n_qs = 1, rotor_env.physics.basis.build_basis) its state slots
+stay 0 and its value is solved in each evaluation (static condensation).
 """
 
 from __future__ import annotations
@@ -49,18 +49,13 @@ from .phases import (
     BS_SFZ,
     N_WORK,
     W_BLADE,
-    _blade_motion,
+    _blade_loads,
     _element_constants,
-    _element_kinematics,
-    _element_loads_linear,
-    _element_loads_table,
-    _generalised_forces,
     _lock_moments,
     _record_blades,
     _record_elements,
     _record_inertia,
     _structural_terms,
-    _swept_tip,
 )
 
 __all__ = ["RotorModel", "SectorLawParams", "ActuatorParams", "rotor_eval", "record_loads", "rotor_rhs", "check_state",
@@ -163,17 +158,11 @@ def rotor_eval(y, t, c_b, fl, M, dy, work):
     for j in range(n_el - 1, -1, -1):
         if el[j, E.SWEEP_COS] != 1.0:
             j_sw = j
-    # the phases: motion at the elements, aerodynamics, generalised forces, lock and structure
+    # the phases: element constants; per blade motion, aerodynamics and generalised forces; lock; structure
     _element_constants(el, om, R, rho, nb, lam_mean, c[K.TIP_LOSS] > 0.5, work)
-    _blade_motion(y, dy, nb, nq, nf - nqs, nf, nl, nt, M.phi_w, M.phi_w_slope, M.phi_v, M.phi_t, work)
-    # the airfoil tables always run; linear lift (a validation switch) then overwrites the element loads: one
-    # data-dependent loop count, not a branch between two sets of phases (see the phases' note)
-    _element_kinematics(nb, nb, n_el, t, fl, om, R, infl, lam0, kx, ky, work)
-    _swept_tip(nb, nb, j_sw, t, fl, om, el, work)
-    _element_loads_table(nb, 1.0 / fl[F.A_SOUND], el, M.af_table, M.af_grid, work)
-    _element_loads_linear(nb if int(c[K.LIFT_MODE]) == 1 else 0, nb, t, fl, om, R, infl, lam0, kx, ky, el,
-                          c[K.LIFT_SLOPE], c[K.CD0], work)
-    thrust = _generalised_forces(dy, nb, nq, nf, nl, nt, M.phi_w, M.phi_v, M.phi_t, work)
+    thrust = _blade_loads(y, dy, t, fl, om, R, infl, lam0, kx, ky, j_sw, int(c[K.LIFT_MODE]) == 1, el, M.phi_w,
+                          M.phi_w_slope, M.phi_v, M.phi_t, M.af_table, M.af_grid, c[K.LIFT_SLOPE], c[K.CD0], nb, nq,
+                          nf - nqs, nf, nl, nt, work)
     dy[nb * (2 * nq + 1)] = om * inflow_rate(infl, lam0, _thrust_coefficient(thrust, rho, om, R), mu, mu_z) \
         if rho > 0.0 else 0.0
     _lock_moments(y, dy, c_b, nb, nq, nf - nqs, nqs, int(c[K.LOCK]), fl[F.G_NORMAL], c[K.BETA_REF], c[K.C_MAX],

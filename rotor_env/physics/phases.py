@@ -2,11 +2,13 @@
 (record_loads), and the layout of their scratch ``work``.
 
 Each phase is an inlined numba function called ONCE per evaluation, in straight-line code, that loops over the
-blades itself (Brax-style: arrays through pure phase functions). Why not one helper per blade: an inlined
-helper with array arguments called inside the blade loop (or on both arms of a branch) leaves NRT increments
-and decrements that numba's reference-count pruning cannot remove (measured: 57-110 per evaluation, 20-50 %
-slower); called once at the top level they are pruned (tests/physics/test_kernel.py guards the count). For the
-same reason the phases avoid branches around array accesses (loops with data-dependent trip counts, selects).
+blades itself (Brax-style: arrays through pure phase functions): the element constants, the blade loads (per
+blade: motion at the elements, aerodynamics, generalised forces), the lock moments, the structural terms; for the
+recorded outputs the element records, the force summation and the blade and hub loads. Why not small helpers
+called per blade: an inlined helper with array arguments called inside the blade loop (or on both arms of a
+branch) leaves NRT increments and decrements that numba's reference-count pruning cannot remove (measured:
+57-110 per evaluation, 20-50 % slower). Phases called once are pruned completely, branches inside them included
+(tests/physics/test_kernel.py guards that no reference-count operation is left).
 """
 
 from __future__ import annotations
@@ -94,13 +96,27 @@ def _element_constants(el, om, R, rho, nb, lam_mean, tl, work):
 
 
 @njit(cache=True, inline="always")
-def _blade_motion(y, dy, nb, nq, nd, nf, nl, nt, phw, phws, phv, pht, work):
-    """q̇ into dy, and every blade's motion at the elements from the modal state: flap slope Σ φ_w' q, flap rate
-    Σ φ_w q̇, lag rate Σ φ_v q̇ and elastic torsion Σ φ_φ q (contiguous rows: vectorised over the elements)."""
-    n_el = phw.shape[1]
+def _blade_loads(y, dy, t, fl, om, R, infl, lam0, kx, ky, j_sw, linear, el, phw, phws, phv, pht, tab, af_grid, a_lin,
+                 cd0, nb, nq, nd, nf, nl, nt, work):
+    """Blade after blade (its element rows stay in L1): q̇ into dy; the motion at the elements; the kinematics
+    (seed 001 eq. 2; Drees inflow λ = μ_z + λ0 + λ0 (k_x cos ψ + k_y sin ψ) r/R), branch-free so that LLVM
+    vectorises it; the swept tip (seed 000 sec. 5.3, simple sweep theory: U_N = U_T cos Λ − U_R sin Λ, pitch
+    atan(tan θ / cos Λ), F_x's cos Λ part, the cos² Λ moment and −F_z e_ac); the sectional loads (airfoil tables,
+    or Johnson's linear theory with ``linear``); the generalised forces into the q̈ slots. Returns the thrust
+    Σ_b Σ_e F_z; each blade's Σ F_z into its W_BLADE slot."""
+    n_el = el.shape[0]
     stride = 2 * nq + 1
+    tip = om * R
+    rho = fl[F.RHO]
+    inv_a = 1.0 / fl[F.A_SOUND]
+    thrust = 0.0
+    c_step = math.cos(2.0 * math.pi / nb)
+    s_step = math.sin(2.0 * math.pi / nb)
+    cp = 1.0
+    sp = 0.0
     for b in range(nb):
         o = b * stride
+        psi, cp, sp = _azimuth(b, om, t, nb, cp, sp, c_step, s_step)
         for k in range(nq):
             dy[o + k] = y[o + nq + k]
         for j in range(n_el):
@@ -122,134 +138,61 @@ def _blade_motion(y, dy, nb, nq, nd, nf, nl, nt, phw, phws, phv, pht, work):
             qk = y[o + nf + nl + k]
             for j in range(n_el):
                 work[W_TWIST_EL, b, j] += pht[k, j] * qk
-
-
-@njit(cache=True, inline="always")
-def _element_kinematics(n_run, nb, n_el, t, fl, om, R, infl, lam0, kx, ky, work):
-    """U_T, U_P, α and |U| of every element of the first ``n_run`` blades (nb, or 0 with linear lift; seed 001
-    eq. 2). Inflow λ = μ_z + λ0 + λ0 (k_x cos ψ + k_y sin ψ) r/R (Drees; without the harmonic for the others).
-    No call and no branch in the element loop (atan2_fast, selects), so LLVM vectorises it (atan2 was ~1/5 of an
-    evaluation as a libm call)."""
-    tip = om * R
-    c_step = math.cos(2.0 * math.pi / nb)
-    s_step = math.sin(2.0 * math.pi / nb)
-    cp = 1.0
-    sp = 0.0
-    for b in range(n_run):
-        psi, cp, sp = _azimuth(b, om, t, nb, cp, sp, c_step, s_step)
         th_ctrl = fl[F.THETA75] + fl[F.THETA1C] * cp + fl[F.THETA1S] * sp
         lam_a = fl[F.MU_Z] + lam0 if infl != 0 else lam0
         lam_b = lam0 * (kx * cp + ky * sp) / R if infl == 2 else 0.0
         vcs = fl[F.V_INPLANE] * sp
         ur = fl[F.V_INPLANE] * cp
-        for j in range(n_el):
-            ut = work[W_OMR, 0, j] + vcs - work[W_LAG_RATE, b, j]
-            up = (lam_a + lam_b * work[W_R, 0, j]) * tip + work[W_RATE, b, j] + ur * work[W_SLOPE, b, j]
-            a = th_ctrl + work[W_TW, 0, j] + work[W_TWIST_EL, b, j] - atan2_fast(up, ut)
-            # |θ| < π/2 and atan2 ∈ (−π, π]: one shift to [−π, π) is enough
-            a = a - 2.0 * math.pi if a >= math.pi else a
-            a = a + 2.0 * math.pi if a < -math.pi else a
-            work[W_UT, b, j] = ut
-            work[W_UN, b, j] = ut
-            work[W_UP, b, j] = up
-            work[W_ALPHA, b, j] = a
-            work[W_U, b, j] = math.sqrt(ut * ut + up * up)
-
-
-@njit(cache=True, inline="always")
-def _swept_tip(n_run, nb, j_sw, t, fl, om, el, work):
-    """Swept tip (seed 000 sec. 5.3; simple sweep theory, Leishman, Principles of Helicopter Aerodynamics,
-    ch. 7): the section sees the in-plane component normal to its swept quarter-chord line, U_N = U_T cos Λ −
-    U_R sin Λ (U_R outward; the component along the line is dropped, as U_R is on a straight blade), so Mach,
-    dynamic pressure and inflow angle come from (U_N, U_P); the sections are the preset's streamwise ones, so
-    the normal-section pitch is atan(tan θ / cos Λ). Straight elements (j < j_sw) are not touched."""
-    c_step = math.cos(2.0 * math.pi / nb)
-    s_step = math.sin(2.0 * math.pi / nb)
-    cp = 1.0
-    sp = 0.0
-    for b in range(n_run):
-        psi, cp, sp = _azimuth(b, om, t, nb, cp, sp, c_step, s_step)
-        th_ctrl = fl[F.THETA75] + fl[F.THETA1C] * cp + fl[F.THETA1S] * sp
-        ur = fl[F.V_INPLANE] * cp
-        for j in range(j_sw, el.shape[0]):
-            cs = el[j, E.SWEEP_COS]
-            un = work[W_UT, b, j] * cs - ur * el[j, E.SWEEP_SIN]
-            up = work[W_UP, b, j]
-            th_n = math.atan(math.tan(th_ctrl + work[W_TW, 0, j] + work[W_TWIST_EL, b, j]) / cs)
-            a = th_n - atan2_fast(up, un)
-            a = a - 2.0 * math.pi if a >= math.pi else a
-            a = a + 2.0 * math.pi if a < -math.pi else a
-            work[W_UN, b, j] = un
-            work[W_ALPHA, b, j] = a
-            work[W_U, b, j] = math.sqrt(un * un + up * up)
-
-
-@njit(cache=True, inline="always")
-def _element_loads_table(n_run, inv_a, el, tab, af_grid, work):
-    """The table lookup and the sectional loads of the first ``n_run`` blades (with ½ρc·dr per element
-    precomputed); independent elements, so their lookups overlap in the pipeline. Swept: the in-plane force acts
-    normal to the quarter-chord line, so F_x (against rotation) is its cos Λ part (the sin Λ part points inboard:
-    the hub sums); the section moment (about the swept line, normal chord c cos Λ over the length dr / cos Λ) has
-    the cos² Λ part about the feathering axis, and the lift at the aerodynamic centre, e_ac aft of that axis,
-    adds −F_z e_ac (nose-down). cos Λ = 1, e_ac = 0 on a straight element: exact."""
-    for b in range(n_run):
-        for j in range(el.shape[0]):
-            un = work[W_UN, b, j]
-            up = work[W_UP, b, j]
-            u = work[W_U, b, j]
-            cl, cd, cm = lookup_fast(tab, af_grid[0], af_grid[1], af_grid[2], int(el[j, E.AF]), work[W_ALPHA, b, j],
-                                     u * inv_a)
-            cl *= work[W_TIPF, 0, j]
-            q = work[W_HQ, 0, j] * u
-            fz = q * (cl * un - cd * up)
-            work[W_FZ, b, j] = fz
-            cs = el[j, E.SWEEP_COS]
-            work[W_FX, b, j] = q * (cl * up + cd * un) * cs
-            work[W_M, b, j] = q * u * el[j, E.CHORD] * cm * (cs * cs) - fz * el[j, E.AC_AFT]
-
-
-@njit(cache=True, inline="always")
-def _element_loads_linear(n_run, nb, t, fl, om, R, infl, lam0, kx, ky, el, a_lin, cd0, work):
-    """Linear-lift element loads of the first ``n_run`` blades (nb with lift_mode 'linear', else 0; the validation
-    switch: c_l = a α, c_d = c_d0, aero.linear_element_loads)."""
-    tip = om * R
-    rho = fl[F.RHO]
-    inv_a = 1.0 / fl[F.A_SOUND]
-    c_step = math.cos(2.0 * math.pi / nb)
-    s_step = math.sin(2.0 * math.pi / nb)
-    cp = 1.0
-    sp = 0.0
-    for b in range(n_run):
-        psi, cp, sp = _azimuth(b, om, t, nb, cp, sp, c_step, s_step)
-        th_ctrl = fl[F.THETA75] + fl[F.THETA1C] * cp + fl[F.THETA1S] * sp
-        lam_a = fl[F.MU_Z] + lam0 if infl != 0 else lam0
-        lam_b = lam0 * (kx * cp + ky * sp) / R if infl == 2 else 0.0
-        vcs = fl[F.V_INPLANE] * sp
-        ur = fl[F.V_INPLANE] * cp
-        for j in range(el.shape[0]):
-            r = work[W_R, 0, j]
-            ut = work[W_OMR, 0, j] + vcs - work[W_LAG_RATE, b, j]
-            up = (lam_a + lam_b * r) * tip + work[W_RATE, b, j] + ur * work[W_SLOPE, b, j]
-            theta = th_ctrl + work[W_TW, 0, j] + work[W_TWIST_EL, b, j]
-            fz, fx, mphi, alpha, mach = linear_element_loads(ut, up, theta, el[j, E.CHORD], rho, inv_a, a_lin, cd0,
-                                                             work[W_TIPF, 0, j])
-            work[W_UT, b, j] = ut
-            work[W_ALPHA, b, j] = alpha
-            work[W_U, b, j] = mach * fl[F.A_SOUND]
-            work[W_FZ, b, j] = fz * el[j, E.DR]
-            work[W_FX, b, j] = fx * el[j, E.DR]
-            work[W_M, b, j] = mphi * el[j, E.DR]
-
-
-@njit(cache=True, inline="always")
-def _generalised_forces(dy, nb, nq, nf, nl, nt, phw, phv, pht, work):
-    """Projections of the element loads on the basis (into the q̈ slots, before the structural terms); Σ F_z of
-    each blade into its W_BLADE slot. Returns the thrust Σ_b Σ_e F_z."""
-    n_el = phw.shape[1]
-    stride = 2 * nq + 1
-    thrust = 0.0
-    for b in range(nb):
-        o = b * stride
+        if linear:
+            for j in range(n_el):
+                ut = work[W_OMR, 0, j] + vcs - work[W_LAG_RATE, b, j]
+                up = (lam_a + lam_b * work[W_R, 0, j]) * tip + work[W_RATE, b, j] + ur * work[W_SLOPE, b, j]
+                theta = th_ctrl + work[W_TW, 0, j] + work[W_TWIST_EL, b, j]
+                fz, fx, mphi, alpha, mach = linear_element_loads(ut, up, theta, el[j, E.CHORD], rho, inv_a, a_lin,
+                                                                 cd0, work[W_TIPF, 0, j])
+                work[W_UT, b, j] = ut
+                work[W_ALPHA, b, j] = alpha
+                work[W_U, b, j] = mach * fl[F.A_SOUND]
+                work[W_FZ, b, j] = fz * el[j, E.DR]
+                work[W_FX, b, j] = fx * el[j, E.DR]
+                work[W_M, b, j] = mphi * el[j, E.DR]
+        else:
+            for j in range(n_el):
+                ut = work[W_OMR, 0, j] + vcs - work[W_LAG_RATE, b, j]
+                up = (lam_a + lam_b * work[W_R, 0, j]) * tip + work[W_RATE, b, j] + ur * work[W_SLOPE, b, j]
+                a = th_ctrl + work[W_TW, 0, j] + work[W_TWIST_EL, b, j] - atan2_fast(up, ut)
+                # |θ| < π/2 and atan2 ∈ (−π, π]: one shift to [−π, π) is enough
+                a = a - 2.0 * math.pi if a >= math.pi else a
+                a = a + 2.0 * math.pi if a < -math.pi else a
+                work[W_UT, b, j] = ut
+                work[W_UN, b, j] = ut
+                work[W_UP, b, j] = up
+                work[W_ALPHA, b, j] = a
+                work[W_U, b, j] = math.sqrt(ut * ut + up * up)
+            for j in range(j_sw, n_el):
+                cs = el[j, E.SWEEP_COS]
+                un = work[W_UT, b, j] * cs - ur * el[j, E.SWEEP_SIN]
+                up = work[W_UP, b, j]
+                th_n = math.atan(math.tan(th_ctrl + work[W_TW, 0, j] + work[W_TWIST_EL, b, j]) / cs)
+                a = th_n - atan2_fast(up, un)
+                a = a - 2.0 * math.pi if a >= math.pi else a
+                a = a + 2.0 * math.pi if a < -math.pi else a
+                work[W_UN, b, j] = un
+                work[W_ALPHA, b, j] = a
+                work[W_U, b, j] = math.sqrt(un * un + up * up)
+            for j in range(n_el):
+                un = work[W_UN, b, j]
+                up = work[W_UP, b, j]
+                u = work[W_U, b, j]
+                cl, cd, cm = lookup_fast(tab, af_grid[0], af_grid[1], af_grid[2], int(el[j, E.AF]),
+                                         work[W_ALPHA, b, j], u * inv_a)
+                cl *= work[W_TIPF, 0, j]
+                q = work[W_HQ, 0, j] * u
+                fz = q * (cl * un - cd * up)
+                work[W_FZ, b, j] = fz
+                cs = el[j, E.SWEEP_COS]
+                work[W_FX, b, j] = q * (cl * up + cd * un) * cs
+                work[W_M, b, j] = q * u * el[j, E.CHORD] * cm * (cs * cs) - fz * el[j, E.AC_AFT]
         sfz = 0.0
         for j in range(n_el):
             sfz += work[W_FZ, b, j]
@@ -291,31 +234,33 @@ def _lock_moments(y, dy, c_b, nb, nq, nd, nqs, lock, g_nrm, beta_ref, c_max, tau
         for k in range(nd):
             beta_d += gvec[k] * y[o + k]
             betad_d += gvec[k] * y[o + nq + k]
-        # both lock models, then a select: no branch around array accesses (see the phases' note); the loop runs
-        # over the quasi-static vector (n_qs = 0 or 1)
-        # spring about the reference angle: M = −C_b (β − β_ref), algebraic (its state slot stays 0)
-        qs_s = 0.0
-        beta_s = beta_d
-        # hydraulic: the moment is a state, dM/dt = −C_b β̇ − (1 − C_b/C_max)⁺ M/τ
-        m_h = y[o + 2 * nq]
-        bleed = max(1.0 - cbb / c_max, 0.0) * m_h / tau_bleed
-        qs_h = 0.0
-        beta_h = beta_d
-        betad_h = betad_d
-        for s in range(nd, nd + nqs):
-            gs = gvec[s]
-            g_s = dy[o + nq + s] + g_nrm * qgrav1[s]
-            qs_s = (g_s - cbb * gs * (beta_d - beta_ref)) / (kdiag[s] + cbb * gs * gs)
-            beta_s = beta_d + gs * qs_s
-            qs_h = (g_s + gs * m_h) / kdiag[s]
-            beta_h = beta_d + gs * qs_h
-            # d/dt of the static equation with the aerodynamic rate neglected: ω_s² q̇_s = g_s dM/dt
-            betad_h = betad_d + gs * (gs * (-cbb * betad_d - bleed) / (kdiag[s] + cbb * gs * gs))
-        spring = lock == 0
-        qs = qs_s if spring else qs_h
-        beta = beta_s if spring else beta_h
-        m_lock = -cbb * (beta_s - beta_ref) if spring else m_h
-        dy[o + 2 * nq] = 0.0 if spring else -cbb * betad_h - bleed
+        qs = 0.0
+        if lock == 0:
+            # spring about the reference angle: M_lock = −C_b (β − β_ref), algebraic (its state slot stays 0)
+            if nqs == 1:
+                gs = gvec[nd]
+                qs = ((dy[o + nq + nd] + g_nrm * qgrav1[nd] - cbb * gs * (beta_d - beta_ref))
+                      / (kdiag[nd] + cbb * gs * gs))
+            beta = beta_d + (gvec[nd] * qs if nqs == 1 else 0.0)
+            m_lock = -cbb * (beta - beta_ref)
+            dy[o + 2 * nq] = 0.0
+        else:
+            # hydraulic: the moment is a state, dM/dt = −C_b β̇ − (1 − C_b/C_max)⁺ M/τ
+            m_lock = y[o + 2 * nq]
+            opening = 1.0 - cbb / c_max
+            if opening < 0.0:
+                opening = 0.0
+            bleed = opening * m_lock / tau_bleed
+            betad = betad_d
+            beta = beta_d
+            if nqs == 1:
+                gs = gvec[nd]
+                qs = (dy[o + nq + nd] + g_nrm * qgrav1[nd] + gs * m_lock) / kdiag[nd]
+                beta += gs * qs
+                # d/dt of the static equation with the aerodynamic rate neglected: ω_s² q̇_s = g_s dM/dt
+                qsd = gs * (-cbb * betad_d - bleed) / (kdiag[nd] + cbb * gs * gs)
+                betad += gs * qsd
+            dy[o + 2 * nq] = -cbb * betad - bleed
         work[W_BLADE, b, BS_BETA] = beta
         work[W_BLADE, b, BS_M_LOCK] = m_lock
         work[W_BLADE, b, BS_QS] = qs
@@ -329,8 +274,8 @@ def _structural_terms(y, dy, nb, nq, nd, nf, g_nrm, kdiag, dmat, qgrav1, gvec, w
     for b in range(nb):
         o = b * stride
         m_lock = work[W_BLADE, b, BS_M_LOCK]
-        # three loops, not branches in one (see the phases' note): dynamic flap (weight and lock terms), the
-        # quasi-static slots (stay 0 in the state: the value is q_s), lag and torsion
+        # dynamic flap (weight and lock terms), the quasi-static slots (stay 0 in the state: the value is q_s),
+        # lag and torsion
         for k in range(nd):
             acc = dy[o + nq + k] - kdiag[k] * y[o + k]
             for m in range(nq):

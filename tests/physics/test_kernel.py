@@ -201,9 +201,5 @@ def test_kernel_has_no_reference_count_operations_left():
         i = next(k for k, line in enumerate(ll.split("\n")) if line.startswith("define") and name in line)
         lines = ll.split("\n")[i:]
         body = "\n".join(lines[:next(k for k, line in enumerate(lines) if line == "}") + 1])
-        # rotor_eval keeps 9 pairs (measured; the lock and structure phases' arrays, which numba's pruning does not
-        # pair): once per evaluation, not per blade or element; the benchmark is within 2 % of the single-function
-        # kernel (docs/simulator.md). More than 9 means a new per-blade or per-element reference operation.
-        allowed = 9 if name == "rotor_eval" else 0
-        assert body.count("@NRT_incref") <= allowed and body.count("@NRT_decref") <= allowed, \
+        assert body.count("@NRT_incref") == 0 and body.count("@NRT_decref") == 0, \
             (name, body.count("@NRT_incref"), body.count("@NRT_decref"))
