@@ -93,7 +93,9 @@ def build_parser(extra_commands: Sequence[Command] = ()) -> argparse.ArgumentPar
                                    "response's figures. Trimmed by default (rotor_env.sim.trim: collective, cyclics "
                                    "and shaft pitch meet the simplified helicopter's force and moment targets, "
                                    "cached on disk); control flags fly those controls untrimmed (first guesses for "
-                                   "the others) and report trim_converged false.")
+                                   "the others) and report trim_converged false. Exit status 4 (with a warning on "
+                                   "stderr, the JSON still written) when the trim does not converge, as `trim`; 3 "
+                                   "when the simulation diverges.")
     _add_condition_args(s, hover_allowed=True)
     s.add_argument("--revs", type=int, default=20, metavar="N", help="revolutions to simulate (default 20, seed 001)")
     s.add_argument("--dpsi-deg", type=_positive_float, default=5.0, metavar="D",

@@ -254,4 +254,11 @@ def run_simulate(args: argparse.Namespace) -> int:
     else:
         for k, v in out.items():
             print(f"{k:32s} {v}")
+    if tr is not None and not tr.trim_converged:
+        # the same exit status as `rotor-env trim` for the same case, and a line a person sees (the JSON, still
+        # written, says which residuals: trim_residuals against trim_tolerances)
+        worst = max(tr.trim_residuals, key=lambda k: abs(tr.trim_residuals[k]))
+        print(f"rotor-env: warning: the trim did not converge ({worst} residual {tr.trim_residuals[worst]:.4g}); "
+              "the results are for the best controls found, not a trimmed rotor", file=sys.stderr)
+        return 4
     return 0

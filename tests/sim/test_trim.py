@@ -213,3 +213,27 @@ def test_the_grid_definition_reproduces_every_shipped_file():
         keys |= {trim_cache_key(p, v / 3.6, law, lm) for v in TRIM_GRID_SPEEDS_KMH}
     shipped = {f.stem for f in cache.shipped_cache_dir().glob("*.npz")}
     assert keys == shipped
+
+
+def test_simulate_exits_4_with_a_warning_when_its_trim_fails(monkeypatch, capsys):
+    """`rotor-env simulate` used to exit 0 when its trim failed (mi8_v1 at 500 km/h, sector law: only
+    '"converged": false' in the JSON) while `rotor-env trim` exits 4 (reliability issue, item 5). A failed
+    trim is stood in for by the shipped 330 km/h trim marked not converged, so the test needs no cold trim."""
+    import dataclasses
+    import json
+
+    from rotor_env.cli import main
+    from rotor_env.cli import trim as cli_trim
+
+    real = cli_trim.trimmed_state
+
+    def failed(*a, **k):
+        return dataclasses.replace(real(*a, **k), trim_converged=False)
+
+    monkeypatch.setattr(cli_trim, "trimmed_state", failed)
+    rc = main(["simulate", "mi8_v1", "--speed-kmh", "330", "--law", "sector", "--revs", "2", "--json"])
+    out = capsys.readouterr()
+    assert rc == 4
+    assert "did not converge" in out.err and "residual" in out.err
+    d = json.loads(out.out)
+    assert d["trim_converged"] is False and d["converged"] is False
