@@ -17,13 +17,12 @@ def _register() -> None:
     # lazily, on first use, so `import rotor_env` stays light
     from gymnasium.envs.registration import register, registry
 
-    from .envs.horizon import episode_steps
-
     if "RotorSLES-v0" not in registry:
-        # the env's own default horizon (20 revolutions of 36 steps of 10°: 720), defined in rotor_env.envs.horizon
+        # no registered TimeLimit: the env truncates at its own horizon (episode_revs × steps per revolution,
+        # rotor_env.envs.horizon; `max_episode_steps=` caps it), so a registered number can never contradict
+        # the env's keyword arguments (gym.make(..., episode_revs=30) used to stop at 720 steps)
         register(id="RotorSLES-v0", entry_point="rotor_env.envs.rotor_sles:RotorSLESEnv",
-                 vector_entry_point="rotor_env.envs.vector_env:RotorSLESVectorEnv",
-                 max_episode_steps=episode_steps())
+                 vector_entry_point="rotor_env.envs.vector_env:RotorSLESVectorEnv", max_episode_steps=None)
 
 
 _register()

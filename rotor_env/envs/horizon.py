@@ -1,6 +1,6 @@
-"""The episode horizon of ``RotorSLES-v0``, defined once: the env's defaults (rotor_env.envs.config.EnvConfig) and
-the registered ``max_episode_steps`` (rotor_env/__init__.py) both derive from these. No imports, so registering
-the env on ``import rotor_env`` stays light."""
+"""The episode horizon of ``RotorSLES-v0``, defined once (rotor_env.envs.config.EnvConfig's defaults). The env
+truncates at its own horizon; the registration adds no TimeLimit of its own (rotor_env/__init__.py), so the two
+can never disagree. No imports: cheap to read anywhere."""
 
 #: default revolutions per episode (seed 001 runs 20 revolutions to the periodic state)
 EPISODE_REVS = 20

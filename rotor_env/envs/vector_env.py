@@ -84,7 +84,7 @@ class RotorSLESVectorEnv(_BatchCore, VectorEnv):
             ``step``, which returns its first observation with reward 0) or ``AutoresetMode.SAME_STEP``
             (reset at once; ``info["final_obs"]``, ``info["final_info"]`` hold the last step's).
         parallel: spread the rotors over numba's threads (default: when ``num_envs`` > 1).
-        max_episode_steps: truncation (``gymnasium.make_vec`` passes the registered 720).
+        max_episode_steps: an optional cap on the env's own horizon (None: episode_revs revolutions).
     """
 
     metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": ["rgb_array"], "render_fps": 30}
@@ -206,11 +206,11 @@ class RotorSLESSB3VecEnv(_SB3VecEnv):
     ``infos[i]["TimeLimit.truncated"]`` says whether the episode was truncated rather than terminated).
 
     Args: ``num_envs``, ``preset``, ``parallel`` and the single env's keyword arguments;
-    ``max_episode_steps`` (default 720, the registered horizon) truncates as ``gymnasium.make`` would.
+    ``max_episode_steps`` (default None: the env's own horizon, ``episode_revs`` revolutions) caps it.
     """
 
     def __init__(self, num_envs: int = 1, preset: Any = "mi8_v1", *, parallel: bool | None = None,
-                 max_episode_steps: int | None = 720, **kwargs: Any) -> None:
+                 max_episode_steps: int | None = None, **kwargs: Any) -> None:
         core = _BatchCore()
         core._setup(num_envs, preset, parallel, dict(kwargs, max_episode_steps=max_episode_steps))
         self._core = core

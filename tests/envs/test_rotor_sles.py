@@ -50,7 +50,7 @@ def test_make_in_fresh_process_without_import():
     code = ("import gymnasium as gym; e = gym.make('rotor_env:RotorSLES-v0', speed_range_kmh=(300, 330)); "
             "o, _ = e.reset(seed=0); o, r, te, tr, i = e.step(e.action_space.sample()); "
             "assert e.observation_space.contains(o) and isinstance(r, float); "
-            "assert e.spec.max_episode_steps == 720; print('ok')")
+            "assert e.spec.max_episode_steps is None; print('ok')")
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert p.returncode == 0, p.stderr[-2000:]
     assert p.stdout.strip().endswith("ok")
@@ -60,7 +60,8 @@ def test_import_registers_and_exports():
     import rotor_env
     assert "RotorSLES-v0" in gym.registry
     spec = gym.spec("RotorSLES-v0")
-    assert spec.max_episode_steps == 720 and spec.vector_entry_point is not None
+    # no registered TimeLimit: the env truncates at its own horizon (test_registered_horizon_is_the_envs)
+    assert spec.max_episode_steps is None and spec.vector_entry_point is not None
     assert rotor_env.RotorSLESEnv is RotorSLESEnv
 
 
@@ -295,3 +296,32 @@ def test_default_env_resets_across_its_whole_speed_range():
         obs, _ = e.reset(seed=100 + seed)
         assert lo <= e.unwrapped.flight_condition["speed_kmh"] <= hi
     e.close()
+
+
+def test_registered_horizon_is_the_envs():
+    """gym.make("rotor_env:RotorSLES-v0", episode_revs=21) used to truncate at the registered 720 steps while the
+    time-left entry still read 0.05, and make_vec and the SB3 adapter capped it too (reliability issue, item 10).
+    Now every path ends the episode at the env's own horizon, 21 revolutions x 36 steps = 756."""
+    from rotor_env.envs.vector_env import RotorSLESSB3VecEnv
+
+    kw = {"speed_range_kmh": (320.0, 330.0), "episode_revs": 21}
+    e = gym.make("rotor_env:RotorSLES-v0", **kw)
+    e.reset(seed=0)
+    a = np.zeros(5, np.float32)
+    n = 0
+    while True:
+        obs, _, term, trunc, _ = e.step(a)
+        n += 1
+        if term or trunc:
+            break
+    assert n == 756 and trunc and obs[-1] == pytest.approx(0.0)
+    v = gym.make_vec("rotor_env:RotorSLES-v0", num_envs=2, vectorization_mode="vector_entry_point", **kw)
+    v.reset(seed=0)
+    for k in range(756):
+        _, _, term, trunc, _ = v.step(np.zeros((2, 5), np.float32))
+        assert trunc.all() == (k == 755)
+    sb3 = RotorSLESSB3VecEnv(2, **kw)
+    sb3.reset()
+    for k in range(756):
+        _, _, dones, _ = sb3.step(np.zeros((2, 5), np.float32))
+        assert dones.all() == (k == 755)
