@@ -70,12 +70,19 @@ class ModalResult:
             raise KeyError(f"no mode labelled {label!r}; labels: {self.labels}") from None
 
 
+#: the largest finite lock spring the penalty formulation resolves: measured on mi8_v1 and light_3blade, the flap
+#: frequencies reach the clamped blade's (C = inf) to 4 digits by 1e10 N·m/rad, while from about 1e12 the
+#: penalty's conditioning moves them (light_3blade F1 1.1609 -> 1.1603/rev at 1e12; mi8_v1 F1 1.1256 -> 1.0131/rev
+#: at 1e15; every flap mode at 94/rev from 1e20). Beyond it use inf (exactly clamped). C_max is 1e6 (seed 000).
+MAX_FINITE_STIFFNESS_NM_PER_RAD = 1e10
+
+
 def _check_stiffness(stiffness_Nm_per_rad: float) -> float:
-    """C >= 0, N·m/rad; +inf (a clamped root) is allowed too."""
+    """C in [0, 1e10] N·m/rad (MAX_FINITE_STIFFNESS_NM_PER_RAD), or +inf for a clamped root."""
     if isinstance(stiffness_Nm_per_rad, (int, float)) and stiffness_Nm_per_rad == math.inf:
         return math.inf
-    return check_number("stiffness_Nm_per_rad", stiffness_Nm_per_rad, 0.0, math.inf,
-                        unit="N·m/rad (inf for a clamped root)")
+    return check_number("stiffness_Nm_per_rad", stiffness_Nm_per_rad, 0.0, MAX_FINITE_STIFFNESS_NM_PER_RAD,
+                        unit="N·m/rad (inf for a clamped root; larger finite values are not resolved)")
 
 
 def _check_fraction(omega_fraction: float) -> float:

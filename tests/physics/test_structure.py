@@ -594,3 +594,28 @@ def test_cli_fan_json_and_png(capsys, tmp_path):
     png2 = tmp_path / "fan_h.png"
     assert cli_main(["fan", "hingeless_6blade", "--out", str(png2)]) == 0
     assert png2.stat().st_size > 10_000
+
+
+def test_lock_spring_beyond_the_resolved_range_is_refused():
+    """`modes --stiffness 1e15` used to answer with F1 at 1.01/rev (below its 1e6 value, 1.10) and exit 0: the
+    penalty's conditioning (reliability issue, item 6). Finite C is accepted up to 1e10 N·m/rad, where the
+    frequencies equal the clamped blade's (C = inf, exact) to 1e-3 relative; beyond, a clear error with the
+    range; inf stays allowed."""
+    import subprocess
+    import sys
+
+    from rotor_env.physics.modes import MAX_FINITE_STIFFNESS_NM_PER_RAD
+
+    p = load_preset("mi8_v1")
+    at_cap = solve_modes(p, stiffness_Nm_per_rad=MAX_FINITE_STIFFNESS_NM_PER_RAD)
+    clamped = solve_modes(p, stiffness_Nm_per_rad=math.inf)
+    cap, ref = at_cap.by_label(), clamped.by_label()
+    flap = [lab for lab in clamped.labels if lab.startswith("F")][:3]
+    assert len(flap) == 3
+    for lab in flap:
+        assert cap[lab] == pytest.approx(ref[lab], rel=1e-3)
+    with pytest.raises(ConfigError, match=r"stiffness_Nm_per_rad = .* is out of range: .*\[0, 1e\+10\]"):
+        solve_modes(p, stiffness_Nm_per_rad=1e15)
+    out = subprocess.run([sys.executable, "-m", "rotor_env", "modes", "mi8_v1", "--stiffness", "1e15"],
+                         capture_output=True, text=True, timeout=120)
+    assert out.returncode == 2 and "out of range" in out.stderr
