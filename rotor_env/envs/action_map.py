@@ -49,10 +49,14 @@ class ActionMap:
     def unit_command(self, action: Any, n_blades: int, batch: int | None = None) -> np.ndarray:
         """The checked normalised command u ∈ [0, 1] of an action of shape (n_blades,) or (batch, n_blades)."""
         shape = (n_blades,) if batch is None else (batch, n_blades)
-        try:
-            a = np.asarray(action, dtype=np.float64)
-        except (TypeError, ValueError):
-            raise ValueError(f"action = {action!r} must be an array of shape {shape} of numbers") from None
+        raw = np.asarray(action)
+        # real numbers only: strings, complex numbers (their imaginary part would be dropped) and, in the
+        # continuous mode, booleans are refused rather than converted
+        allowed = "fiu" if self.mode == "continuous" else "fiub"
+        if raw.dtype.kind not in allowed:
+            raise ValueError(f"action = {action!r} must be an array of shape {shape} of real numbers "
+                             f"(got dtype {raw.dtype})")
+        a = raw.astype(np.float64)
         if a.shape != shape:
             if batch is None and a.size == n_blades and a.ndim <= 1:
                 a = a.reshape(n_blades)

@@ -17,11 +17,14 @@ inflow, aerodynamics or blade-dynamics option) can never collide with v0's entri
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import hashlib
 import io
 import json
 import os
+import warnings
+import zipfile
 from collections.abc import Mapping
 from importlib import resources
 from pathlib import Path
@@ -94,12 +97,24 @@ def shipped_cache_dir() -> Path:
 
 
 def load(key: str) -> dict[str, np.ndarray] | None:
-    """The stored arrays for ``key`` (user cache first, then the shipped grid), or None."""
+    """The stored arrays for ``key`` (user cache first, then the shipped grid), or None.
+
+    An entry of the user folder that cannot be read (truncated, empty, not an .npz: an interrupted copy or a
+    full disk) is reported once with a warning and moved aside as ``KEY.npz.corrupt``, so the lookup goes on
+    (shipped grid, else the caller solves and stores a fresh entry) instead of failing on every later call."""
     for folder in (user_cache_dir(), shipped_cache_dir()):
         path = folder / f"{key}.npz"
         if path.is_file():
-            with np.load(path, allow_pickle=False) as data:
-                return {k: data[k] for k in data.files}
+            try:
+                with np.load(path, allow_pickle=False) as data:
+                    return {k: data[k] for k in data.files}
+            except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:
+                if folder != user_cache_dir():
+                    raise
+                warnings.warn(f"trim cache entry {path} cannot be read ({type(exc).__name__}: {exc}); moved "
+                              "aside as .corrupt and solved again", RuntimeWarning, stacklevel=2)
+                with contextlib.suppress(OSError):
+                    os.replace(path, path.with_name(path.name + ".corrupt"))
     return None
 
 

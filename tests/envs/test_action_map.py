@@ -41,3 +41,13 @@ def test_bad_actions_are_clear_errors():
         am.unit_command([0.0, 0.0, 0.0], 2)
     with pytest.raises(Exception, match="action_mapping"):
         ActionMap("continuous", "cubic", 3.0, 1e6)
+
+
+def test_non_real_actions_are_refused():
+    """step() used to accept lists of numeric strings, complex numbers (imaginary part dropped) and booleans
+    (reliability issue, item 9): now a ValueError naming the expected real numbers."""
+    am = ActionMap("continuous", "linear", 3.0, 1e6)
+    for bad in (["0.5", "0.1"], [0.5 + 1j, 0.0], [True, False]):
+        with pytest.raises(ValueError, match="real numbers"):
+            am.unit_command(bad, 2)
+    np.testing.assert_array_equal(ActionMap("binary", "linear", 3.0, 1e6).unit_command([True, False], 2), [1.0, 0.0])

@@ -98,3 +98,29 @@ def test_shipped_grid_is_still_hit_by_the_v0_model(tmp_path, monkeypatch):
             assert tr.from_cache and tr.trim_converged, (law, lm)
     assert trim_mod.SOLVE_COUNT == n0
     assert not list(tmp_path.iterdir())
+
+
+def test_a_corrupt_user_entry_is_moved_aside_and_the_lookup_goes_on(tmp_path, monkeypatch):
+    """A truncated entry in the user folder used to break every later call with a raw zip error (reliability
+    issue, item 9): now it is reported once, moved aside as .corrupt, and the lookup falls through to the
+    shipped grid (mi8_v1 330 km/h sector is shipped), so trimmed_state answers without solving."""
+    import warnings
+
+    from rotor_env import load_preset
+    from rotor_env.sim import trim as T
+
+    monkeypatch.setenv("ROTOR_ENV_CACHE_DIR", str(tmp_path))
+    p = load_preset("mi8_v1")
+    key = T.trim_cache_key(p, 330.0 / 3.6, "sector")
+    assert (cache.shipped_cache_dir() / f"{key}.npz").is_file()
+    bad = tmp_path / f"{key}.npz"
+    bad.write_bytes(b"PK\x03\x04 truncated")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        arrays = cache.load(key)
+    assert arrays is not None and len(arrays) > 0
+    assert any("cannot be read" in str(w.message) for w in caught)
+    assert not bad.exists() and (tmp_path / f"{key}.npz.corrupt").exists()
+    n0 = T.SOLVE_COUNT
+    tr = T.trimmed_state(p, 330.0 / 3.6, "sector")
+    assert tr.trim_converged and T.SOLVE_COUNT == n0
