@@ -61,8 +61,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"training seed {s} -> {out / f'seed_{s}'}", flush=True)
         summary = train_one(cfg, out / f"seed_{s}", s, resume=args.resume,
                             progress_bar=False if args.no_progress else None)
-        print(f"seed {s}: {summary['total_timesteps']} steps in {summary['wall_time_s']:.0f} s, "
-              f"best validation reward {summary['best_mean_reward']:.3f}", flush=True)
+        best = summary["best_mean_reward"]
+        print(f"seed {s}: {summary['total_timesteps']} steps in {summary['wall_time_s']:.0f} s, best validation "
+              f"reward {'(no evaluation yet)' if best is None else f'{best:.3f}'}", flush=True)
     return 0
 
 

@@ -66,7 +66,9 @@ def run_sweep(sweep_file: str | Path, *, config_path: str | Path | None, overrid
             seed = int(cfg["train"]["seeds"][0])
         name = "_".join(f"{k.split('.')[-1]}-{v}" for k, v in sorted(point["point"].items())) or "base"
         summary = train_one(cfg, out_dir / name, seed, progress_bar=False)
-        return {"best_mean_reward": summary["best_mean_reward"], "seed": seed, "run_dir": str(out_dir / name)}
+        best = summary["best_mean_reward"]          # None (strict JSON) until an evaluation ran: worst for Tune
+        return {"best_mean_reward": float("-inf") if best is None else best, "seed": seed,
+                "run_dir": str(out_dir / name)}
 
     ray.init(address=ray_address, include_dashboard=False, ignore_reinit_error=True, log_to_driver=False,
              **({} if ray_address else {"num_cpus": None}))

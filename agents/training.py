@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import copy
 import json
+import math
 import os
 import re
 import shutil
@@ -74,6 +75,23 @@ def _atomic_copy(src: Path, dst: Path) -> None:
     os.replace(tmp, dst)
 
 
+def _finite_or_none(x: float) -> float | None:
+    return float(x) if math.isfinite(x) else None
+
+
+def _finished_summary(run_dir: Path, total_timesteps: int) -> dict[str, Any] | None:
+    """The summary of a run in ``run_dir`` that already reached ``total_timesteps`` (its final model written),
+    else None."""
+    path = run_dir / "summary.json"
+    if not (path.is_file() and (run_dir / "final" / "model.zip").is_file()):
+        return None
+    try:
+        summary = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+    return summary if int(summary.get("total_timesteps", -1)) >= int(total_timesteps) else None
+
+
 def train_one(cfg: dict[str, Any], run_dir: str | Path, seed: int, *, resume: bool = False,
               progress_bar: bool | None = None) -> dict[str, Any]:
     """Train one seed into ``run_dir``; returns a summary (also written to run_dir/summary.json)."""
@@ -89,6 +107,12 @@ def train_one(cfg: dict[str, Any], run_dir: str | Path, seed: int, *, resume: bo
     run_dir = Path(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
     t_cfg, env_kw = cfg["train"], dict(cfg["env"])
+    finished = _finished_summary(run_dir, t_cfg["total_timesteps"]) if resume else None
+    if finished is not None:
+        # a finished run is left as it is: its final model is newer than any checkpoint (reliability issue)
+        print(f"{run_dir}: already finished at {finished['total_timesteps']} steps (asked for "
+              f"{t_cfg['total_timesteps']}): left as it is; ask for more steps to continue it", flush=True)
+        return finished
     env_kw["speed_range_kmh"] = tuple(env_kw.get("speed_range_kmh", (300.0, 330.0)))
     venv = VecMonitor(make_sb3_vec_env(t_cfg["n_envs"], seed=seed, **env_kw))   # episode stats to TensorBoard
     eval_kw = dict(env_kw, speed_range_kmh=tuple(t_cfg.get("eval_speed_range_kmh", env_kw["speed_range_kmh"])))
@@ -136,7 +160,8 @@ def train_one(cfg: dict[str, Any], run_dir: str | Path, seed: int, *, resume: bo
             _atomic_copy(Path(tmp) / name, run_dir / "final" / name)
     summary = {"seed": seed, "total_timesteps": int(model.num_timesteps), "resumed_from": steps_done if ckpt else None,
                "wall_time_s": wall, "config": copy.deepcopy(cfg),
-               "best_mean_reward": float(callbacks[1].best_mean_reward)}
+               # strict JSON: None until an evaluation ran (it starts at -inf, which JSON cannot hold)
+               "best_mean_reward": _finite_or_none(callbacks[1].best_mean_reward)}
     atomic_write_json(run_dir / "summary.json", summary)
     venv.close()
     eval_env.close()

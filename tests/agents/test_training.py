@@ -72,3 +72,34 @@ def test_two_trial_local_sweep(tmp_path):
     assert len(rows) == 2 and {r["point"]["ppo.learning_rate"] for r in rows} == {1e-4, 3e-4}
     for r in rows:
         assert (Path(r["run_dir"]) / "final" / "model.zip").is_file()
+
+
+def _strict_json(path):
+    def refuse(name):
+        raise ValueError(f"non-standard JSON constant {name}")
+    return json.loads(Path(path).read_text(), parse_constant=refuse)
+
+
+def test_resume_of_a_finished_run_leaves_it_as_it_is(tmp_path):
+    """`--resume` on a finished run used to replace the final model with the last checkpoint (older than the last
+    PPO update) and rewrite summary.json with best_mean_reward -Infinity (invalid JSON) and wall time 0
+    (reliability issue, item 1). Now the run is left as it is, with exit 0 and a message; a run shorter than one
+    evaluation interval writes best_mean_reward null, not -Infinity."""
+    out = tmp_path / "run"
+    args = ["--out", str(out), "--total-timesteps", "256"]
+
+    def run(extra):
+        # the override after TINY's, so that no evaluation falls inside the run
+        return subprocess.run([sys.executable, str(ROOT / "train.py"), *args, *extra, *TINY, "--set",
+                               "train.eval_freq=100000"], capture_output=True, text=True, cwd=ROOT, timeout=600)
+
+    res = run([])
+    assert res.returncode == 0, res.stderr[-1500:]
+    final = out / "seed_0" / "final" / "model.zip"
+    before_model, before_summary = final.read_bytes(), _strict_json(out / "seed_0" / "summary.json")
+    assert before_summary["best_mean_reward"] is None
+    res = run(["--resume"])
+    assert res.returncode == 0, res.stderr[-1500:]
+    assert "already finished" in res.stdout + res.stderr
+    assert final.read_bytes() == before_model
+    assert _strict_json(out / "seed_0" / "summary.json") == before_summary
