@@ -39,6 +39,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--json", default=None, metavar="FILE", help="write the results JSON (+ .md and .csv beside it)")
     p.add_argument("--plots", default=None, metavar="DIR", help="write comparison plots (PNG) into DIR")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
+    p.add_argument("--trained-without-normalization", action="store_true",
+                   help="accept a ppo:PATH model with no VecNormalize statistics beside it (only if it was trained "
+                        "without observation normalisation; otherwise eval.py refuses it)")
     args = p.parse_args(argv)
     if args.episodes < 1:
         p.error("--episodes must be >= 1")
@@ -53,7 +56,9 @@ def main(argv: list[str] | None = None) -> int:
     if args.lock_model:
         env_kwargs["lock_model"] = args.lock_model
     try:
-        factories = {name: policy_factory(name, args.preset) for name in args.policies}
+        factories = {name: policy_factory(name, args.preset,
+                                          trained_without_normalization=args.trained_without_normalization)
+                     for name in args.policies}
     except ValueError as exc:
         print(f"eval.py: error: {exc}", file=sys.stderr)
         return 2

@@ -6,13 +6,25 @@ from __future__ import annotations
 
 import csv
 import io
+import re
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 SHIPPED = ROOT / "agents" / "policies"
 
 
-def policy_factory(name: str, preset: str):
+def vecnormalize_beside(model: Path) -> Path | None:
+    """The VecNormalize statistics saved with a model zip: ``vecnormalize.pkl`` beside it (final, best,
+    shipped), or ``rl_model_vecnormalize_N_steps.pkl`` beside the checkpoint ``rl_model_N_steps.zip``."""
+    for cand in (model.with_name("vecnormalize.pkl"),
+                 model.with_name(re.sub(r"^rl_model_(\d+)_steps\.zip$", r"rl_model_vecnormalize_\1_steps.pkl",
+                                        model.name))):
+        if cand != model and cand.is_file():
+            return cand
+    return None
+
+
+def policy_factory(name: str, preset: str, *, trained_without_normalization: bool = False):
     from agents.laws import SectorLaw, SectorParams, make_law
 
     if name in ("hinged", "rigid", "sector", "advancing"):
@@ -38,7 +50,12 @@ def policy_factory(name: str, preset: str):
         if model is None:
             raise ValueError(f"no PPO model found at {str(path)!r} (expected model.zip or "
                              f"final/model.zip)")
-        vn = model.with_name("vecnormalize.pkl")
+        vn = vecnormalize_beside(model)
+        if vn is None and not trained_without_normalization:
+            raise ValueError(f"no observation-normalisation statistics beside {str(model)!r} (expected "
+                             f"{model.with_name('vecnormalize.pkl').name}, or rl_model_vecnormalize_N_steps.pkl "
+                             "beside a checkpoint): without them the policy sees unscaled observations. Pass "
+                             "--trained-without-normalization if the model was trained without VecNormalize")
         return lambda ctx: SB3Policy(model, vn, name=name).bind(ctx)
     raise ValueError(f"unknown policy {name!r}: hinged, rigid, sector, advancing, optimized, ppo, "
                      f"ppo:PATH")

@@ -103,3 +103,32 @@ def test_resume_of_a_finished_run_leaves_it_as_it_is(tmp_path):
     assert "already finished" in res.stdout + res.stderr
     assert final.read_bytes() == before_model
     assert _strict_json(out / "seed_0" / "summary.json") == before_summary
+
+
+def test_eval_refuses_a_model_without_its_normalisation_statistics(tmp_path):
+    """eval.py used to drop the observation normalisation silently for best/best_model.zip, a checkpoint zip or
+    any model without vecnormalize.pkl beside it (the same weights scored -0.460 with and -0.339 without;
+    reliability issue, item 2). Now the statistics are saved beside the best model too, checkpoints find
+    theirs, and a model without any is refused unless --trained-without-normalization says so."""
+    import shutil
+
+    out = tmp_path / "run"
+    res = _train(["--out", str(out), "--total-timesteps", "512"])
+    assert res.returncode == 0, res.stderr[-1500:]
+    best = out / "seed_0" / "best"
+    assert (best / "best_model.zip").is_file() and (best / "vecnormalize.pkl").is_file()
+    ev = [sys.executable, str(ROOT / "eval.py"), "--speed-kmh", "330", "--episodes", "1", "--episode-revs", "2",
+          "--warmup-revs", "1", "--quiet", "--policies"]
+    ok = subprocess.run([*ev, f"ppo:{best / 'best_model.zip'}"], capture_output=True, text=True, cwd=ROOT, timeout=600)
+    assert ok.returncode == 0, ok.stderr[-1500:]
+    ckpt = sorted((out / "seed_0" / "checkpoints").glob("rl_model_*_steps.zip"))[-1]
+    ok = subprocess.run([*ev, f"ppo:{ckpt}"], capture_output=True, text=True, cwd=ROOT, timeout=600)
+    assert ok.returncode == 0, ok.stderr[-1500:]
+    lone = tmp_path / "lone"
+    lone.mkdir()
+    shutil.copy(best / "best_model.zip", lone / "model.zip")
+    bad = subprocess.run([*ev, f"ppo:{lone}"], capture_output=True, text=True, cwd=ROOT, timeout=600)
+    assert bad.returncode == 2 and "normalisation statistics" in bad.stderr
+    flag = subprocess.run([*ev, f"ppo:{lone}", "--trained-without-normalization"], capture_output=True, text=True,
+                          cwd=ROOT, timeout=600)
+    assert flag.returncode == 0, flag.stderr[-1500:]
