@@ -56,15 +56,37 @@ def load_config(path: str | Path | None = None, overrides: list[str] | None = No
     return cfg
 
 
-def latest_checkpoint(run_dir: Path) -> tuple[int, Path, Path] | None:
-    """(steps, model zip, VecNormalize pkl) of the newest complete checkpoint, or None."""
-    best = None
+def checkpoints(run_dir: Path) -> list[tuple[int, Path, Path]]:
+    """(steps, model zip, VecNormalize pkl) of every complete checkpoint, newest first."""
+    out = []
     for f in (run_dir / "checkpoints").glob("rl_model_*_steps.zip"):
         m = _CKPT.search(f.name)
         vn = f.with_name(f"rl_model_vecnormalize_{m.group(1)}_steps.pkl") if m else None
-        if m and vn.is_file() and (best is None or int(m.group(1)) > best[0]):
-            best = (int(m.group(1)), f, vn)
-    return best
+        if m and vn.is_file():
+            out.append((int(m.group(1)), f, vn))
+    return sorted(out, key=lambda c: -c[0])
+
+
+def latest_checkpoint(run_dir: Path) -> tuple[int, Path, Path] | None:
+    """(steps, model zip, VecNormalize pkl) of the newest complete checkpoint, or None."""
+    found = checkpoints(run_dir)
+    return found[0] if found else None
+
+
+def _load_newest_intact(run_dir: Path, venv: Any) -> tuple[int, Any, Any] | None:
+    """(steps, VecNormalize-wrapped env, PPO model) from the newest checkpoint that loads; a truncated or
+    unreadable newer one (a kill while SB3 wrote it) is skipped with a line saying which and why."""
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    for steps, model_zip, vn_pkl in checkpoints(run_dir):
+        try:
+            wrapped = VecNormalize.load(str(vn_pkl), venv)
+            return steps, wrapped, PPO.load(str(model_zip), env=wrapped, device="cpu")
+        except Exception as exc:  # noqa: BLE001 - any unreadable file: a corrupt zip, pickle or array
+            print(f"{run_dir}: skipped the checkpoint at {steps} steps ({model_zip.name}): "
+                  f"{type(exc).__name__}: {exc}", flush=True)
+    return None
 
 
 def _atomic_copy(src: Path, dst: Path) -> None:
@@ -143,11 +165,9 @@ def train_one(cfg: dict[str, Any], run_dir: str | Path, seed: int, *, resume: bo
     eval_env = VecNormalize(VecMonitor(make_sb3_vec_env(1, seed=seed + 10_000, **eval_kw)), training=False,
                             norm_reward=False)
 
-    ckpt = latest_checkpoint(run_dir) if resume else None
+    ckpt = _load_newest_intact(run_dir, venv) if resume else None
     if ckpt is not None:
-        steps_done, model_zip, vn_pkl = ckpt
-        venv = VecNormalize.load(str(vn_pkl), venv)
-        model = PPO.load(str(model_zip), env=venv, device="cpu")
+        steps_done, venv, model = ckpt
     else:
         steps_done = 0
         venv = VecNormalize(venv, norm_obs=True, norm_reward=True, clip_obs=10.0)

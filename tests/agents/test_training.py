@@ -132,3 +132,28 @@ def test_eval_refuses_a_model_without_its_normalisation_statistics(tmp_path):
     flag = subprocess.run([*ev, f"ppo:{lone}", "--trained-without-normalization"], capture_output=True, text=True,
                           cwd=ROOT, timeout=600)
     assert flag.returncode == 0, flag.stderr[-1500:]
+
+
+def test_resume_skips_a_truncated_newest_checkpoint(tmp_path):
+    """A truncated newest checkpoint (a kill while SB3 wrote it) made --resume fail with a raw traceback
+    although older intact ones existed (reliability issue, item 3): now it is skipped with a line saying
+    which and why, and the run resumes from the newest checkpoint that loads."""
+    import shutil
+
+    out = tmp_path / "run"
+    res = _train(["--out", str(out), "--total-timesteps", "512"])
+    assert res.returncode == 0, res.stderr[-1500:]
+    run = out / "seed_0"
+    from agents.training import checkpoints
+
+    found = checkpoints(run)
+    assert len(found) >= 2
+    newest_steps, newest_zip, _ = found[0]
+    newest_zip.write_bytes(newest_zip.read_bytes()[:100])          # truncated
+    shutil.rmtree(run / "final")                                   # as if the run had been killed
+    (run / "summary.json").unlink()
+    res = _train(["--out", str(out), "--total-timesteps", "640", "--resume"])
+    assert res.returncode == 0, res.stderr[-1500:]
+    assert f"skipped the checkpoint at {newest_steps} steps" in res.stdout
+    summary = json.loads((run / "summary.json").read_text())
+    assert summary["resumed_from"] == found[1][0] and summary["total_timesteps"] >= 640
