@@ -97,28 +97,20 @@ def _atomic_copy(src: Path, dst: Path) -> None:
     os.replace(tmp, dst)
 
 
-def _save_statistics_class():
+def _save_statistics_callback(venv: Any, path: Path) -> Any:
+    """An SB3 callback (for EvalCallback's callback_on_new_best) that saves the training VecNormalize statistics
+    beside the new best model, atomically: a best model is useless to eval.py without them. Built here because
+    stable_baselines3 is imported lazily (``train.py --help`` stays fast)."""
     from stable_baselines3.common.callbacks import BaseCallback
 
     class SaveStatistics(BaseCallback):
-        """Saves the training VecNormalize statistics beside the new best model (EvalCallback's
-        callback_on_new_best), atomically: a best model is useless to eval.py without them."""
-
-        def __init__(self, venv: Any, path: Path) -> None:
-            super().__init__()
-            self.venv, self.path = venv, Path(path)
-
         def _on_step(self) -> bool:
-            with tempfile.TemporaryDirectory(dir=self.path.parent) as tmp:
-                self.venv.save(str(Path(tmp) / self.path.name))
-                _atomic_copy(Path(tmp) / self.path.name, self.path)
+            with tempfile.TemporaryDirectory(dir=Path(path).parent) as tmp:
+                venv.save(str(Path(tmp) / Path(path).name))
+                _atomic_copy(Path(tmp) / Path(path).name, Path(path))
             return True
 
-    return SaveStatistics
-
-
-def _SaveStatistics(venv: Any, path: Path) -> Any:
-    return _save_statistics_class()(venv, path)
+    return SaveStatistics()
 
 
 def _finite_or_none(x: float) -> float | None:
@@ -187,7 +179,8 @@ def train_one(cfg: dict[str, Any], run_dir: str | Path, seed: int, *, resume: bo
                            name_prefix="rl_model", save_vecnormalize=True),
         EvalCallback(eval_env, n_eval_episodes=t_cfg["eval_episodes"], eval_freq=max(1, t_cfg["eval_freq"] // n_envs),
                      best_model_save_path=str(run_dir / "best"), log_path=str(run_dir / "eval"), deterministic=True,
-                     verbose=0, callback_on_new_best=_SaveStatistics(venv, run_dir / "best" / "vecnormalize.pkl")),
+                     verbose=0,
+                     callback_on_new_best=_save_statistics_callback(venv, run_dir / "best" / "vecnormalize.pkl")),
     ]
     remaining = max(0, t_cfg["total_timesteps"] - steps_done)
     t0 = time.perf_counter()
