@@ -50,8 +50,6 @@ ALLOWED: dict[str, set[str]] = {
 
 MAX_MODULE_LINES = 600
 MAX_FUNCTION_LINES = 120
-#: offenders of the size rule without a written reason: none since the restructure; the rule now holds as is
-KNOWN_SIZE_OFFENDERS: set[str] = set()
 
 _DOTTED = re.compile(r"(?:agents|validation|rotor_env)(?:\.[A-Za-z_]\w*)*(?::[A-Za-z_][\w.]*)?")
 
@@ -274,11 +272,8 @@ def size_offenders() -> list[str]:
 
 def test_modules_and_functions_stay_small_or_say_why():
     offenders = size_offenders()
-    new = [o for o in offenders if o.rpartition(" (")[0] not in KNOWN_SIZE_OFFENDERS]
-    assert not new, ("over the size limits (split, or give the reason on a 'Size:' line in the module "
-                     "docstring's first 30 lines):\n" + "\n".join(new))
-    if offenders:
-        pytest.xfail("known offenders still being split or awaiting a Size: reason: " + "; ".join(offenders))
+    assert not offenders, ("over the size limits (split, or give the reason on a 'Size:' line in the module "
+                           "docstring's first 30 lines):\n" + "\n".join(offenders))
 
 
 def test_size_rule_on_snippets():

@@ -216,13 +216,13 @@ class RotorBatch:
             self.PILOT_EFFORT = np.zeros(n)
             self.GUST = np.zeros(n)
         self.WORK = np.zeros((n, *work_shape(nb, nel)))
-        # the kernel's grouped views of the arrays above (the same memory; rebuilt after unpickling)
-        self.state = K.BatchState(self.Y, self.ACT, self.T0, self.NSUB, self.CMD, self.FL, self.STATUS)
-        self.scratch = K.BatchScratch(self.KB, self.CBW, self.WORK)
-        self.outputs = K.BatchOutputs(self.ELB, self.BLB, self.ROTB, self.ACC, self.REV, self.OBS)
-        #: the same groups as plain tuples, the form the kernels take from Python (rotor_env.envs.kernel.advance_batch)
-        self.kernel_args = (tuple(self.state), tuple(self.scratch), tuple(self.outputs), tuple(self.model),
-                            tuple(self.actuator))
+        # the kernel's groups (rotor_env.envs.kernel: BatchState, BatchScratch, BatchOutputs, in their field order)
+        # over the same memory, as the plain tuples the kernels take from Python (numba types those in C)
+        self.kernel_args = (
+            tuple(K.BatchState(self.Y, self.ACT, self.T0, self.NSUB, self.CMD, self.FL, self.STATUS)),
+            tuple(K.BatchScratch(self.KB, self.CBW, self.WORK)),
+            tuple(K.BatchOutputs(self.ELB, self.BLB, self.ROTB, self.ACC, self.REV, self.OBS)),
+            tuple(self.model), tuple(self.actuator))
         # observation parameters: scales and the stations' element pairs, weights and airfoils
         op = np.zeros(K.OP_N + 3 * len(STATIONS_R_OVER_R))
         op[K.OP_M_ALLOW_INV] = 1.0 / self.m_allow
@@ -253,7 +253,7 @@ class RotorBatch:
 
     def __getstate__(self) -> dict:
         d = self.__dict__.copy()
-        for k in ("tpl", "model", "actuator", "_advance", "WORK", "state", "scratch", "outputs", "kernel_args"):
+        for k in ("tpl", "model", "actuator", "_advance", "WORK", "kernel_args"):
             d.pop(k, None)
         return d
 

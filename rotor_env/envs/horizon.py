@@ -7,7 +7,3 @@ EPISODE_REVS = 20
 #: default control interval, deg of azimuth per env step (two RK4 steps of the seeds' 5 deg)
 CONTROL_INTERVAL_DEG = 10.0
 
-
-def episode_steps(episode_revs: int = EPISODE_REVS, control_interval_deg: float = CONTROL_INTERVAL_DEG) -> int:
-    """Env steps in an episode of ``episode_revs`` revolutions at ``control_interval_deg`` per step."""
-    return int(episode_revs) * int(round(360.0 / control_interval_deg))

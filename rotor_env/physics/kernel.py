@@ -193,11 +193,11 @@ def record_loads(y, t, c_b, fl, M, dy, out_el, out_bl, out_rot, work):
     nt = int(c[K.N_T])
     nq = nf + nl + nt
     nqs = int(c[K.N_QS])
-    stall = _record_elements(nb, nb, t, om, om * R, 1.0 / fl[F.A_SOUND], c[K.R054], M.el, M.alpha_crit,
+    stall = _record_elements(nb, t, om, om * R, 1.0 / fl[F.A_SOUND], c[K.R054], M.el, M.alpha_crit,
                              M.alpha_crit_neg, out_el, work)
     _record_inertia(nb, y, dy, nq, nf - nqs, nf, nl, nt, nqs, fl[F.G_NORMAL], om, M.mass_moments, M.modal_mass,
                     M.phi_w_tip, M.phi_v_tip, M.phi_t_tip, M.phi_t_root, M.phi_w_054, work)
-    tot = _record_blades(nb, nb, t, fl, c, c_b, out_bl, work)
+    tot = _record_blades(nb, t, fl, c, c_b, out_bl, work)
     thrust = 0.0
     for b in range(nb):                     # the same sum, in the same order, as rotor_eval's
         thrust += work[W_BLADE, b, BS_SFZ]

@@ -98,12 +98,12 @@ def _element_constants(el, om, R, rho, nb, lam_mean, tl, work):
 @njit(cache=True, inline="always")
 def _blade_loads(y, dy, t, fl, om, R, infl, lam0, kx, ky, j_sw, linear, el, phw, phws, phv, pht, tab, af_grid, a_lin,
                  cd0, nb, nq, nd, nf, nl, nt, work):
-    """Blade after blade (its element rows stay in L1): q̇ into dy; the motion at the elements; the kinematics
-    (seed 001 eq. 2; Drees inflow λ = μ_z + λ0 + λ0 (k_x cos ψ + k_y sin ψ) r/R), branch-free so that LLVM
-    vectorises it; the swept tip (seed 000 sec. 5.3, simple sweep theory: U_N = U_T cos Λ − U_R sin Λ, pitch
-    atan(tan θ / cos Λ), F_x's cos Λ part, the cos² Λ moment and −F_z e_ac); the sectional loads (airfoil tables,
-    or Johnson's linear theory with ``linear``); the generalised forces into the q̈ slots. Returns the thrust
-    Σ_b Σ_e F_z; each blade's Σ F_z into its W_BLADE slot."""
+    """Blade after blade (as separate all-blade phases these steps ran 8 % slower, measured): q̇ into dy; the motion
+    at the elements; the kinematics (seed 001 eq. 2; Drees inflow λ = μ_z + λ0 + λ0 (k_x cos ψ + k_y sin ψ) r/R),
+    branch-free so that LLVM vectorises it; the swept tip (seed 000 sec. 5.3, simple sweep theory: U_N = U_T cos Λ −
+    U_R sin Λ, pitch atan(tan θ / cos Λ), F_x's cos Λ part, the cos² Λ moment and −F_z e_ac); the sectional loads
+    (airfoil tables, or Johnson's linear theory with ``linear``); the generalised forces into the q̈ slots. Returns
+    the thrust Σ_b Σ_e F_z; each blade's Σ F_z into its W_BLADE slot."""
     n_el = el.shape[0]
     stride = 2 * nq + 1
     tip = om * R
@@ -292,8 +292,8 @@ def _structural_terms(y, dy, nb, nq, nd, nf, g_nrm, kdiag, dmat, qgrav1, gvec, w
 
 
 @njit(cache=True, inline="always")
-def _record_elements(n_run, nb, t, om, tip, inv_a, r054, el, a_crit, a_crit_neg, out_el, work):
-    """Recorded per-element outputs of the first ``n_run`` blades (nb when recording, else 0): α, margin, Mach,
+def _record_elements(nb, t, om, tip, inv_a, r054, el, a_crit, a_crit_neg, out_el, work):
+    """Recorded per-element outputs of every blade: α, margin, Mach,
     U_T/ΩR, stall flags (the ONE stall metric, rotor_env.physics.loads); each blade's aerodynamic moment and force
     sums into its W_BLADE slots. Returns the stall-area sums (area, retreating, any ψ, negative, reverse flow)."""
     area_sum = 0.0
@@ -305,7 +305,7 @@ def _record_elements(n_run, nb, t, om, tip, inv_a, r054, el, a_crit, a_crit_neg,
     s_step = math.sin(2.0 * math.pi / nb)
     cp = 1.0
     sp = 0.0
-    for b in range(n_run):
+    for b in range(nb):
         psi, cp, sp = _azimuth(b, om, t, nb, cp, sp, c_step, s_step)
         sfzr = 0.0
         sfz54 = 0.0
@@ -354,16 +354,16 @@ def _record_elements(n_run, nb, t, om, tip, inv_a, r054, el, a_crit, a_crit_neg,
 
 
 @njit(cache=True, inline="always")
-def _record_inertia(n_run, y, dy, nq, nd, nf, nl, nt, nqs, gn, om, mass_moments, modal_mass, tip_w, tip_v, tip_t,
+def _record_inertia(nb, y, dy, nq, nd, nf, nl, nt, nqs, gn, om, mass_moments, modal_mass, tip_w, tip_v, tip_t,
                     root_t, phw_054, work):
-    """Force summation, structural part, of the first ``n_run`` blades (nb when recording, else 0): inertia and
+    """Force summation, structural part, of every blade: inertia and
     weight at the structural quadrature points and the centrifugal relief (Σ F_i, Σ F_i r, both beyond 0.54 R,
     centrifugal moments at the root and at 0.54 R, radial force), and the tip deflections, into the W_BLADE slots.
     The sums are linear in q and q̈, so the model's modal integrals give them (RotorModel.mass_moments,
     .modal_mass; tests/physics/test_kernel.py checks them against the direct quadrature)."""
     q_m0, q_m1, q_m0_54, q_m1_54 = mass_moments[0], mass_moments[1], mass_moments[2], mass_moments[3]
     stride = 2 * nq + 1
-    for b in range(n_run):
+    for b in range(nb):
         o = b * stride
         qs = work[W_BLADE, b, BS_QS]
         w054 = 0.0
@@ -417,8 +417,8 @@ def _record_inertia(n_run, y, dy, nq, nd, nf, nl, nt, nqs, gn, om, mass_moments,
 
 
 @njit(cache=True, inline="always")
-def _record_blades(n_run, nb, t, fl, c, c_b, out_bl, work):
-    """Recorded per-blade outputs of the first ``n_run`` blades (nb when recording, else 0) from the W_BLADE slots:
+def _record_blades(nb, t, fl, c, c_b, out_bl, work):
+    """Recorded per-blade outputs of every blade from the W_BLADE slots:
     root and r/R 0.54 flapwise moments by force summation (aerodynamic minus inertia and weight minus the
     centrifugal relief), tip deflections, the feathering-hinge moment and the hub loads of each blade. Returns the
     rotor totals (vertical force, H, Y, roll, pitch, torque)."""
@@ -437,7 +437,7 @@ def _record_blades(n_run, nb, t, fl, c, c_b, out_bl, work):
     s_step = math.sin(2.0 * math.pi / nb)
     cp = 1.0
     sp = 0.0
-    for b in range(n_run):
+    for b in range(nb):
         psi, cp, sp = _azimuth(b, om, t, nb, cp, sp, c_step, s_step)
         sfz = work[W_BLADE, b, BS_SFZ]
         s_in = work[W_BLADE, b, BS_SIN]
