@@ -69,6 +69,19 @@ class Features:
         x = o[..., [base + k for k in _FEATURE_INDEX]]
         return (x - np.asarray(self.centre)) / np.asarray(self.scale)
 
+    def rebase(self, coef: np.ndarray, to: Features) -> np.ndarray:
+        """``coef`` (rows: intercept and three gains on these features) re-expressed on the features ``to``, the
+        same affine function of the raw condition: a + g·(x − c)/s = a' + g'·(x − c')/s' with g' = g·s'/s and
+        a' = a + Σ g·(c' − c)/s. A law tuned at one difficulty thus starts another difficulty's search unchanged
+        (agents.tune_v1 --start-from)."""
+        c = np.array(coef, dtype=float, copy=True)
+        c0, s0 = np.asarray(self.centre), np.asarray(self.scale)
+        c1, s1 = np.asarray(to.centre), np.asarray(to.scale)
+        g = c[:, 1:4]
+        c[:, 0] += g @ ((c1 - c0) / s0)
+        c[:, 1:4] = g * (s1 / s0)
+        return c
+
 
 def _azimuths(ctx: PolicyContext, obs: np.ndarray) -> np.ndarray:
     # the azimuth at the middle of the coming control interval (as agents.laws.SectorLaw)

@@ -182,8 +182,11 @@ def _builders(law: str, feats: Features, start: Policy | None) -> tuple[np.ndarr
         s = start if isinstance(start, ScheduledSectorLaw) else ScheduledSectorLaw.from_sector(180.0, 360.0, 30.0,
                                                                                               0.9, feats)
         return s.coef.ravel().copy(), lambda x: ScheduledSectorLaw(x.reshape(4, 4), feats, "scheduled")
-    c0 = np.zeros((5, 4))
-    c0[0, 0], c0[2, 0] = -1.0, -3.0          # σ(−1 − 3 sin ψ): locked on the retreating half, open on the advancing
+    if isinstance(start, FourierLaw):
+        c0 = start.coef.copy()
+    else:
+        c0 = np.zeros((5, 4))
+        c0[0, 0], c0[2, 0] = -1.0, -3.0      # σ(−1 − 3 sin ψ): locked on the retreating half, open on the advancing
     return c0.ravel(), lambda x: FourierLaw(x.reshape(5, 4), feats, "fourier")
 
 
@@ -193,6 +196,10 @@ def tune(scorer: BatchScorer, law: str, *, budget: int, sigma0: float = 0.5, see
     import cma
 
     feats = scorer.features()
+    if isinstance(start, ScheduledSectorLaw | FourierLaw) and start.features != feats:
+        # a law tuned elsewhere (another difficulty's train split): the same function of the condition on this
+        # split's feature centre and scale
+        start = type(start)(start.features.rebase(start.coef, feats), feats, start.name)
     x0, make = _builders(law, feats, start)
     f0 = float(scorer.scores(make(x0).bind(scorer.ctx)).mean())
     # per-coordinate step sizes (× sigma0): a gain-scheduled law's intercepts start at a tuned optimum, where a
@@ -246,6 +253,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--conditions", type=int, default=64, help="the first N train conditions (default 64)")
     ap.add_argument("--batch", type=int, default=32, help="rotors flown at once (default 32)")
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--start-from", choices=("easy", "medium", "hard"), default=None,
+                    help="start from this task's shipped law (the same --law) tuned at that difficulty, re-expressed "
+                         "on this split's features (default: scheduled from this difficulty's tuned sector law, "
+                         "sector from the paper's law, fourier from a retreating-half lock)")
     ap.add_argument("--out", default=None, help="the result file (default: the shipped path)")
     args = ap.parse_args(argv)
     if args.budget < 2 or args.conditions < 1:
@@ -256,16 +267,18 @@ def main(argv: list[str] | None = None) -> int:
     task = task_of(args.env_id)
     conds = load_split(args.preset, task, args.difficulty, "train")[:args.conditions]
     scorer = BatchScorer(args.env_id, conds, difficulty=args.difficulty, seed=args.seed, batch=args.batch)
-    start = None
-    if args.law == "scheduled" and law_path(args.preset, task, args.difficulty, "sector").is_file():
-        start = load_law(args.preset, task, args.difficulty, "sector")
+    start, started_from = None, "the paper's law" if args.law != "fourier" else "retreating-half lock"
+    if args.start_from is not None:
+        start = load_law(args.preset, task, args.start_from, args.law)      # refused here if it is not shipped
+        started_from = f"the {args.start_from}-difficulty tuned {args.law} law"
+    elif args.law == "scheduled" and law_path(args.preset, task, args.difficulty, "sector").is_file():
+        start, started_from = load_law(args.preset, task, args.difficulty, "sector"), "tuned sector law"
     t0 = time.perf_counter()
     res = tune(scorer, args.law, budget=args.budget, seed=args.seed, start=start,
                progress=lambda m: print(f"[tune] {m}", file=sys.stderr, flush=True))
     res.update({"env_id": args.env_id, "task": task, "difficulty": args.difficulty, "preset": args.preset,
                 "split": "train", "conditions": len(conds), "seed": args.seed, "env_steps": scorer.steps,
-                "wall_s": round(time.perf_counter() - t0, 1), "started_from": "tuned sector law" if start else
-                "the paper's law" if args.law != "fourier" else "retreating-half lock",
+                "wall_s": round(time.perf_counter() - t0, 1), "started_from": started_from,
                 "command": "python -m agents.tune_v1 " + shlex.join(argv if argv is not None else sys.argv[1:]),
                 "objective_is": "mean steady-state score (window reward per step) over the train conditions"})
     out = Path(args.out) if args.out else law_path(args.preset, task, args.difficulty, args.law)

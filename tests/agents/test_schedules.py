@@ -118,3 +118,19 @@ def test_batch_scorer_equals_the_evaluations_episode_score(env):
             for k, c in enumerate(conds)]
     np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12)
     assert sc.steps == 2 * 2 * env.unwrapped.episode_steps
+
+
+def test_rebased_coefficients_are_the_same_law_of_the_raw_condition(env, obs_batch):
+    # agents.tune_v1 --start-from: a law tuned on one split's features re-expressed on another's must act the same
+    # on every observation (the affine map in Features.rebase is exact, so only rounding separates them)
+    ctx = PolicyContext.from_env(env)
+    rng = np.random.default_rng(3)
+    a = Features((0.30, 0.09, 0.85), (0.04, 0.015, 0.1))
+    b = Features((0.33, 0.08, 0.80), (0.03, 0.020, 0.2))
+    for cls, rows in ((ScheduledSectorLaw, 4), (FourierLaw, 5)):
+        coef = rng.normal(0.0, 1.0, (rows, 4))
+        law_a = cls(coef, a).bind(ctx)
+        law_b = cls(a.rebase(coef, b), b).bind(ctx)
+        assert not np.allclose(a.rebase(coef, b), coef)               # the map did move the numbers
+        np.testing.assert_allclose(law_b.act(obs_batch), law_a.act(obs_batch), rtol=0, atol=1e-9)
+        np.testing.assert_allclose(b.rebase(a.rebase(coef, b), a), coef, rtol=0, atol=1e-12)
