@@ -1,7 +1,8 @@
 #!/usr/bin/env python
-"""PPO training of flapping-hinge lock schedules on RotorSLES-v0 (stable-baselines3).
+"""PPO training of flapping-hinge lock schedules on RotorSLES-v0 and the RotorSLES-v1 tasks (stable-baselines3).
 
     python train.py                                   # the default config, seed 0 (agents/configs/ppo.toml)
+    python train.py --config agents/configs/ppo_v1.toml --seeds 0 1 --out runs/v1   # RotorSLES-v1, revolution level
     python train.py --seeds 0 1 2 --total-timesteps 50000 --out runs/ppo
     python train.py --set ppo.learning_rate=1e-4 --set train.policy='"mlp"'
     python train.py --resume --out runs/ppo           # continue an interrupted run from its last checkpoint
@@ -24,7 +25,7 @@ from pathlib import Path
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(description="PPO training of lock schedules on RotorSLES-v0 (stable-baselines3).",
+    p = argparse.ArgumentParser(description="PPO training of lock schedules on RotorSLES-v0 and v1 (SB3).",
                                 formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
     p.add_argument("--config", default=None, help="TOML config (default agents/configs/ppo.toml)")
     p.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
@@ -41,13 +42,16 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    from agents.training import load_config, train_one
+    from agents.training import check_config, read_config, train_one
+    from agents.training_v1 import check_config_v1, is_v1_config, train_one_v1
 
     overrides = list(args.set)
     if args.total_timesteps is not None:
         overrides.append(f"train.total_timesteps={args.total_timesteps}")
     try:
-        cfg = load_config(args.config, overrides)
+        cfg = read_config(args.config, overrides)
+        v1 = is_v1_config(cfg)                 # [env].env_id: a RotorSLES-v1 task (agents/configs/ppo_v1.toml)
+        cfg = check_config_v1(cfg) if v1 else check_config(cfg)
     except ValueError as exc:
         print(f"train.py: error: {exc}", file=sys.stderr)
         return 2
@@ -56,6 +60,9 @@ def main(argv: list[str] | None = None) -> int:
         # used to start a fresh run silently (reliability issue, item 7): a typo in --out must not cost a run
         print(f"train.py: error: --resume: there is no run folder {str(out)!r} to resume (drop --resume to start "
               "a new run there)", file=sys.stderr)
+        return 2
+    if args.sweep and v1:
+        print("train.py: error: --sweep runs on RotorSLES-v0 configs only so far", file=sys.stderr)
         return 2
     if args.sweep:
         from agents.sweep import run_sweep
@@ -68,12 +75,18 @@ def main(argv: list[str] | None = None) -> int:
     for s in seeds:
         print(f"training seed {s} -> {out / f'seed_{s}'}", flush=True)
         try:
-            summary = train_one(cfg, out / f"seed_{s}", s, resume=args.resume,
-                                progress_bar=False if args.no_progress else None)
+            summary = (train_one_v1 if v1 else train_one)(cfg, out / f"seed_{s}", s, resume=args.resume,
+                                                         progress_bar=False if args.no_progress else None)
         except ValueError as exc:                     # a config the env refuses, a run trained on another env
             print(f"train.py: error: {exc}", file=sys.stderr)
             return 2
         best = summary["best_mean_reward"]
+        if v1:
+            print(f"seed {s}: {summary['env_steps']} env steps in {summary['wall_time_s']:.0f} s, best validation "
+                  f"score {'(no evaluation yet)' if best is None else f'{best:.4f}'} at decision "
+                  f"{summary['best_timesteps']} (the base law {summary['env']['base_law_name']}: "
+                  f"{summary['base_law_validation_score']:.4f})", flush=True)
+            continue
         print(f"seed {s}: {summary['total_timesteps']} steps in {summary['wall_time_s']:.0f} s, best validation "
               f"reward {'(no evaluation yet)' if best is None else f'{best:.3f}'}", flush=True)
     return 0

@@ -171,12 +171,18 @@ class Validation(BaseCallback):
         if step > self._last():                       # the final policy is always evaluated
             self._evaluate(step)
 
-    def _evaluate(self, step: int) -> None:
-        train_env = self.model.get_vec_normalize_env()
+    def _episodes(self) -> tuple[list[float], list[int]]:
+        """The validation episodes' rewards and lengths for the current model (RotorSLES-v0: SB3's
+        evaluate_policy on the eval env, re-seeded; agents.training_v1 scores the v1 window instead)."""
         sync_envs_normalization(self.training_env, self.eval_env)
         self.eval_env.seed(self.eval_seed)
         rewards, lengths = evaluate_policy(self.model, self.eval_env, n_eval_episodes=self.n_episodes,
                                            deterministic=True, return_episode_rewards=True, warn=False)
+        return list(rewards), list(lengths)
+
+    def _evaluate(self, step: int) -> None:
+        train_env = self.model.get_vec_normalize_env()
+        rewards, lengths = self._episodes()
         mean = float(np.mean(rewards))
         if mean > self.best_mean_reward:              # a new best: keep it by its step, then make it the best
             self.best_mean_reward = mean

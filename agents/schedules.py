@@ -103,17 +103,23 @@ class ScheduledSectorLaw(Policy):
         if not np.all(np.isfinite(self.coef)):
             raise ValueError("scheduled: coef must be 16 finite numbers (4 numbers x (intercept, 3 gains))")
 
-    def numbers(self, f: np.ndarray) -> np.ndarray:
-        """(..., 4): start deg, width deg, ramp deg, level at features f (..., 3)."""
+    #: the number of logit-space offsets ``act(obs, dz)`` takes (one per number: start, width, ramp, level)
+    n_offsets = 4
+
+    def numbers(self, f: np.ndarray, dz: np.ndarray | None = None) -> np.ndarray:
+        """(..., 4): start deg, width deg, ramp deg, level at features f (..., 3); ``dz`` (..., 4) adds to the
+        logits (a learned residual, agents.revolution)."""
         z = self.coef[:, 0] + np.asarray(f) @ self.coef[:, 1:].T
+        if dz is not None:
+            z = z + dz
         lo = np.array([b[1] for b in SECTOR_BOUNDS])
         hi = np.array([b[2] for b in SECTOR_BOUNDS])
         return lo + (hi - lo) * sigmoid(z)
 
-    def act(self, obs: np.ndarray) -> np.ndarray:
+    def act(self, obs: np.ndarray, dz: np.ndarray | None = None) -> np.ndarray:
         ctx = self.ctx
         psi = _azimuths(ctx, obs)
-        v = self.numbers(self.features.of(obs, ctx))
+        v = self.numbers(self.features.of(obs, ctx), dz)
         v = np.broadcast_to(v[..., None, :], psi.shape + (4,))
         out = np.empty(psi.shape)
         c_max = ctx.c_max_Nm_per_rad
@@ -153,18 +159,24 @@ class FourierLaw(Policy):
         if not np.all(np.isfinite(self.coef)):
             raise ValueError(f"fourier: coef must be {4 * (2 * FOURIER_HARMONICS + 1)} finite numbers")
 
-    def fraction(self, psi: np.ndarray, f: np.ndarray) -> np.ndarray:
-        """c/C_max at azimuths ψ (..., n_b) for features f (..., 3)."""
+    #: the number of logit-space offsets ``act(obs, dz)`` takes (one per coefficient a_0, a_1, b_1, ...)
+    n_offsets = 2 * FOURIER_HARMONICS + 1
+
+    def fraction(self, psi: np.ndarray, f: np.ndarray, dz: np.ndarray | None = None) -> np.ndarray:
+        """c/C_max at azimuths ψ (..., n_b) for features f (..., 3); ``dz`` (..., 2K + 1) adds to the
+        coefficients (a learned residual, agents.revolution)."""
         a = self.coef[:, 0] + np.asarray(f) @ self.coef[:, 1:].T        # (..., 2K + 1)
+        if dz is not None:
+            a = a + dz
         g = a[..., :1] + 0.0 * psi
         for k in range(1, FOURIER_HARMONICS + 1):
             g = g + a[..., 2 * k - 1:2 * k] * np.cos(k * psi) + a[..., 2 * k:2 * k + 1] * np.sin(k * psi)
         return sigmoid(g)
 
-    def act(self, obs: np.ndarray) -> np.ndarray:
+    def act(self, obs: np.ndarray, dz: np.ndarray | None = None) -> np.ndarray:
         ctx = self.ctx
         psi = _azimuths(ctx, obs)
-        frac = self.fraction(psi, self.features.of(obs, ctx))
+        frac = self.fraction(psi, self.features.of(obs, ctx), dz)
         return ctx.stiffness_to_action(frac * ctx.c_max_Nm_per_rad)
 
     def to_dict(self) -> dict[str, Any]:

@@ -28,7 +28,13 @@ _CKPT = re.compile(r"rl_model_(\d+)_steps\.zip")
 
 
 def load_config(path: str | Path | None = None, overrides: list[str] | None = None) -> dict[str, Any]:
-    """The TOML config with ``section.key=value`` overrides (value parsed as TOML)."""
+    """The RotorSLES-v0 TOML config with ``section.key=value`` overrides (value parsed as TOML), checked."""
+    return check_config(read_config(path, overrides))
+
+
+def read_config(path: str | Path | None = None, overrides: list[str] | None = None) -> dict[str, Any]:
+    """A TOML config with ``section.key=value`` overrides (value parsed as TOML), not yet checked (v0's
+    check_config, agents.training_v1.check_config_v1)."""
     import tomllib
 
     p = Path(path) if path else DEFAULT_CONFIG
@@ -47,6 +53,11 @@ def load_config(path: str | Path | None = None, overrides: list[str] | None = No
         except tomllib.TOMLDecodeError:
             value = raw                                   # a bare string
         cfg[section][name] = value
+    return cfg
+
+
+def check_config(cfg: dict[str, Any]) -> dict[str, Any]:
+    """A RotorSLES-v0 config checked: [train]'s counts and policy, [env] as the env takes it, [ppo]."""
     t = cfg["train"]
     for k, lo in (("total_timesteps", 1), ("n_envs", 1), ("checkpoint_freq", 1), ("eval_freq", 1),
                   ("eval_episodes", 1)):

@@ -1,0 +1,157 @@
+"""Revolution-level residual control on RotorSLES-v1 (issue "learned agents", item 1): the agent sets a fixed law's
+parameters once per rotor revolution, as offsets on top of a tuned fixed law.
+
+Why (issue "learned agents"): a lock's benefit arrives only after the pilot has re-trimmed, 12–15 revolutions
+(430–540 env steps) later. A per-step agent with γ = 0.99 sees about 3 revolutions ahead, and per-step residuals on
+the CMA-ES law ended below that law on v0. Here one decision spans one revolution (36 env steps of 10°), so an
+episode is 24 decisions and γ = 0.93 looks 14 revolutions ahead; and the learned part is an offset ``dz`` on the
+base law's logit-space numbers (agents.schedules: a sector law's start, width, ramp and level, or a Fourier
+schedule's 2K + 1 coefficients), so a zero offset is the base law exactly: the deterministic agent starts at the
+fixed law's score and can only move from there by what the offsets win.
+
+* :class:`RevolutionVecEnv`: an SB3 ``VecEnvWrapper`` over the natively batched v1 adapter
+  (rotor_env.envs.vector_env.RotorSLESV1SB3VecEnv). ``step(a)``: a (n_envs, n_offsets) in [−1, 1], dz = scale · a,
+  then one revolution of env steps with the base law's actions at those offsets; the reward is the revolution's
+  mean env reward (the env's weighted reward: its pre-window weight included), so an episode's return is its env
+  return / 36. An episode that terminates inside a revolution (a divergence) ends that decision; the rotor is then
+  reset again at the revolution's end, so every episode starts on a decision boundary.
+* :class:`RevolutionPolicy`: the same controller as an agents.base.Policy (eval.py, agents.tune_v1.BatchScorer):
+  a model's deterministic offsets read every 36th step from the observation normalised with the run's
+  VecNormalize statistics, the base law's actions in between.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+from stable_baselines3.common.vec_env import VecEnvWrapper
+
+from .base import Policy, PolicyContext
+
+
+def steps_per_revolution(ctx: PolicyContext) -> int:
+    """Env steps in one revolution (360° / the control interval), refused when it is not whole."""
+    s = 360.0 / ctx.control_interval_deg
+    if abs(s - round(s)) > 1e-9:
+        raise ValueError(f"control_interval_deg = {ctx.control_interval_deg} does not divide 360: a revolution-level "
+                         "agent needs whole revolutions of steps")
+    return int(round(s))
+
+
+def _offsets_of(base: Policy) -> int:
+    n = getattr(base, "n_offsets", None)
+    if n is None:
+        raise ValueError(f"base law {base.name!r} takes no offsets: the revolution-level agent needs a tuned law "
+                         "(best_sector, scheduled or fourier; agents.schedules)")
+    return int(n)
+
+
+class RevolutionVecEnv(VecEnvWrapper):
+    """One decision per revolution on top of ``base`` (module docstring). ``venv``: a RotorSLESV1SB3VecEnv (its
+    ``info_keys=()`` is enough); ``base``: a tuned law bound to the env's PolicyContext; ``scale``: logit units per
+    unit action."""
+
+    def __init__(self, venv: Any, base: Policy, ctx: PolicyContext, scale: float) -> None:
+        if not (math.isfinite(scale) and scale > 0):
+            raise ValueError(f"scale = {scale!r} must be a finite number > 0 (logit units per unit action)")
+        self.base, self.ctx, self.scale = base, ctx, float(scale)
+        self.k = _offsets_of(base)
+        self.steps = steps_per_revolution(ctx)
+        super().__init__(venv, observation_space=venv.observation_space,
+                         action_space=spaces.Box(-1.0, 1.0, (self.k,), dtype=np.float32))
+        self._obs: np.ndarray | None = None
+        self._actions = np.zeros((self.num_envs, self.k))
+
+    def reset(self) -> np.ndarray:
+        self._obs = np.asarray(self.venv.reset())
+        return self._obs
+
+    def step_async(self, actions: np.ndarray) -> None:
+        self._actions = np.clip(np.asarray(actions, dtype=np.float64).reshape(self.num_envs, self.k), -1.0, 1.0)
+
+    def step_wait(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[dict]]:
+        n = self.num_envs
+        dz = self.scale * self._actions
+        obs = self._obs
+        total = np.zeros(n)
+        ended = np.zeros(n, bool)
+        infos: list[dict] = [{} for _ in range(n)]
+        for j in range(self.steps):
+            obs, r, done, inf = self.venv.step(self.base.act(obs, dz).astype(np.float32))
+            total += np.where(ended, 0.0, r)
+            for i in np.flatnonzero(done & ~ended):
+                infos[i] = dict(inf[i])
+                ended[i] = True
+                if j < self.steps - 1:
+                    infos[i]["ended_mid_revolution"] = True
+        obs = np.array(obs, copy=True)
+        for i in np.flatnonzero(ended):
+            if infos[i].get("ended_mid_revolution"):
+                # its autoreset's episode has run with this decision's offsets: start it again on the boundary
+                o, _ = self.venv.env_method("reset", indices=[int(i)])[0]
+                obs[i] = o
+        self._obs = obs
+        return obs, (total / self.steps).astype(np.float32), ended, infos
+
+
+class RevolutionPolicy(Policy):
+    """A trained revolution-level agent as a Policy (module docstring). ``predict(obs_norm) -> actions`` is the
+    model's deterministic action; ``normalize(obs) -> obs_norm`` the run's VecNormalize observation map."""
+
+    def __init__(self, predict: Callable[[np.ndarray], np.ndarray], normalize: Callable[[np.ndarray], np.ndarray],
+                 base: Policy, scale: float, name: str = "ppo") -> None:
+        self.predict, self.normalize, self.base, self.scale, self.name = predict, normalize, base, float(scale), name
+        self._k = 0
+        self._dz: np.ndarray | None = None
+
+    def bind(self, ctx: PolicyContext) -> Policy:
+        self.ctx = ctx
+        self.base.bind(ctx)
+        self.steps = steps_per_revolution(ctx)
+        return self
+
+    def reset(self, seed: int | None = None) -> None:
+        self._k = 0
+        self._dz = None
+
+    def act(self, obs: np.ndarray) -> np.ndarray:
+        if self._k % self.steps == 0:
+            a = np.asarray(self.predict(self.normalize(np.asarray(obs, dtype=np.float32))), dtype=np.float64)
+            self._dz = self.scale * np.clip(a, -1.0, 1.0)
+        self._k += 1
+        return self.base.act(obs, self._dz)
+
+
+def obs_normalizer(obs_rms: Any, clip_obs: float, epsilon: float) -> Callable[[np.ndarray], np.ndarray]:
+    """VecNormalize's observation map with frozen statistics (stable_baselines3 VecNormalize.normalize_obs)."""
+    mean, var = np.asarray(obs_rms.mean), np.asarray(obs_rms.var)
+
+    def normalize(obs: np.ndarray) -> np.ndarray:
+        return np.clip((obs - mean) / np.sqrt(var + epsilon), -clip_obs, clip_obs).astype(np.float32)
+    return normalize
+
+
+def policy_from_run(model_zip: str, vecnormalize_pkl: str, name: str = "ppo") -> RevolutionPolicy:
+    """A saved revolution-level agent (agents.training_v1's artefacts: the model zip, whose ``rotor_sles_env``
+    record holds the base law and scale, and its VecNormalize statistics)."""
+    import pickle
+
+    from stable_baselines3 import PPO
+
+    from .schedules import law_from_dict
+
+    model = PPO.load(model_zip, device="cpu")
+    meta: Mapping[str, Any] = getattr(model, "rotor_sles_env", None) or {}
+    if meta.get("decision") != "revolution":
+        raise ValueError(f"{model_zip}: not a revolution-level RotorSLES-v1 agent (its record: {dict(meta)})")
+    with open(vecnormalize_pkl, "rb") as fh:
+        vn = pickle.load(fh)
+    base = law_from_dict(meta["base_law"], meta.get("base_law_name"))
+
+    def predict(o: np.ndarray) -> np.ndarray:
+        return model.predict(o, deterministic=True)[0]
+    return RevolutionPolicy(predict, obs_normalizer(vn.obs_rms, vn.clip_obs, vn.epsilon), base, meta["scale"], name)

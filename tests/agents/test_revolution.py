@@ -1,0 +1,135 @@
+"""The revolution-level residual agent on RotorSLES-v1 (agents.revolution, agents.training_v1, train.py --config
+agents/configs/ppo_v1.toml): at zero offsets the wrapper flies the base law exactly; an offset is the base law with
+shifted logits; the eval-time policy equals the training wrapper; a tiny training run starts at the base law's
+validation score, writes its artefacts, resumes, and its saved agent reproduces its validation score."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from agents.base import PolicyContext
+from agents.revolution import RevolutionPolicy, RevolutionVecEnv, policy_from_run
+from agents.schedules import Features, FourierLaw, ScheduledSectorLaw
+from rotor_env.envs.v1.conditions import load_split
+from rotor_env.envs.vector_env import RotorSLESV1SB3VecEnv
+
+ROOT = Path(__file__).resolve().parents[2]
+FEATS = Features((0.31, 0.085, 0.85), (0.03, 0.01, 0.1))
+FOURIER = FourierLaw(np.r_[[-1.0, 0, 0, 0], [0.0] * 4, [-3.0, 0, 0, 0], [0.0] * 8], FEATS)
+
+
+@pytest.fixture(scope="module")
+def ctx():
+    e = gym.make("rotor_env:RotorSLES-v1")
+    c = PolicyContext.from_env(e)
+    e.close()
+    return c
+
+
+def _inner(conds):
+    v = RotorSLESV1SB3VecEnv(len(conds), info_keys=())
+    v.seed(0)
+    v.set_options([{"condition": c} for c in conds])
+    return v
+
+
+def test_zero_offsets_fly_the_base_law_and_rewards_are_revolution_means(ctx):
+    conds = load_split("mi8_v1", "level", "medium", "train")[:2]
+    law = FOURIER.bind(ctx)
+    ref = _inner(conds)
+    obs = ref.reset()
+    per_step = []
+    for _ in range(2 * 36):
+        obs, r, _, _ = ref.step(law.act(obs).astype(np.float32))
+        per_step.append(r)
+    want = np.array(per_step).reshape(2, 36, 2).mean(axis=1)          # (revolution, env)
+    w = RevolutionVecEnv(_inner(conds), law, ctx, scale=1.0)
+    w.reset()
+    got = []
+    for _ in range(2):
+        w.step_async(np.zeros((2, w.k)))
+        o, r, d, _ = w.step_wait()
+        got.append(r)
+        assert not d.any()
+    np.testing.assert_allclose(np.array(got), want, rtol=1e-6, atol=1e-7)   # float32 rewards
+    np.testing.assert_array_equal(o, obs)                                    # the same state after 72 steps
+    assert w.action_space.shape == (5,) and w.steps == 36
+
+
+def test_an_offset_is_the_base_law_with_shifted_logits_and_the_policy_equals_the_wrapper(ctx):
+    from agents.tune_v1 import BatchScorer
+
+    conds = load_split("mi8_v1", "level", "medium", "train")[:2]
+    sc = BatchScorer("RotorSLES-v1", conds, batch=2)
+    a = np.array([0.4, -0.3, 0.2, -0.5])
+    base = ScheduledSectorLaw.from_sector(348.0, 517.0, 30.0, 0.9, FEATS, "best_sector")
+    shifted = ScheduledSectorLaw(base.coef + np.c_[0.5 * a, np.zeros((4, 3))], FEATS)
+    pol = RevolutionPolicy(lambda o: np.broadcast_to(a, o.shape[:-1] + (4,)), lambda o: o, base, scale=0.5)
+    got = sc.scores(pol.bind(sc.ctx))
+    np.testing.assert_array_equal(got, sc.scores(shifted.bind(sc.ctx)))
+    assert not np.allclose(got, sc.scores(base.bind(sc.ctx)))       # the offset did change the law
+    # the wrapper with the same constant action: the same episode, so the same window (revolutions 12-24)
+    w = RevolutionVecEnv(_inner(conds), base.bind(ctx), ctx, scale=0.5)
+    w.reset()
+    r = []
+    for _ in range(24):
+        w.step_async(np.tile(a, (2, 1)))
+        _, rew, done, _ = w.step_wait()
+        r.append(rew)
+    assert done.all()
+    np.testing.assert_allclose(np.array(r)[12:].mean(axis=0), got, rtol=1e-5, atol=1e-6)   # window weight 1
+
+
+def test_config_errors_name_the_field():
+    from agents.training import read_config
+    from agents.training_v1 import DEFAULT_CONFIG_V1, check_config_v1
+
+    for item, msg in (("env.env_id='RotorSLES-v9'", r"env\.env_id = 'RotorSLES-v9' is not allowed"),
+                      ("train.base_law='hinged'", r"train\.base_law = 'hinged' is not allowed"),
+                      ("train.action_scale=0", r"train\.action_scale = 0 must be a number in \(0, 10\]"),
+                      ("train.eval_conditions=0", r"train\.eval_conditions = 0 must be an integer >= 1"),
+                      ("env.difficulty='extreme'", r"env\.difficulty = 'extreme' is not allowed")):
+        with pytest.raises(ValueError, match=msg):
+            check_config_v1(read_config(DEFAULT_CONFIG_V1, [item]))
+
+
+TINY = ["--config", str(ROOT / "agents" / "configs" / "ppo_v1.toml"), "--set", "train.n_envs=2",
+        "--set", "ppo.batch_size=48", "--set", "ppo.n_epochs=2", "--set", "train.eval_conditions=2",
+        "--set", "train.eval_freq=1728", "--set", "train.checkpoint_freq=1728", "--no-progress"]
+
+
+def test_tiny_run_starts_at_the_base_law_resumes_and_reproduces(tmp_path):
+    out = tmp_path / "run"
+    run = [sys.executable, str(ROOT / "train.py"), "--out", str(out), *TINY]
+    res = subprocess.run([*run, "--total-timesteps", "3456"], capture_output=True, text=True, cwd=ROOT, timeout=600)
+    assert res.returncode == 0, res.stderr[-2000:]
+    d = out / "seed_0"
+    s = json.loads((d / "summary.json").read_text())
+    assert s["env_steps"] == 3456 and s["total_timesteps"] == 96 and s["steps_per_decision"] == 36
+    assert s["env"]["base_law_name"] == "best_sector" and s["env"]["decision"] == "revolution"
+    with np.load(d / "eval" / "evaluations.npz") as h:
+        t, r = h["timesteps"], h["results"]
+    # step 0: the residual is zero, so the agent is the base law (the same validation conditions and seed)
+    assert t[0] == 0 and r[0].mean() == pytest.approx(s["base_law_validation_score"], abs=1e-12)
+    np.testing.assert_array_equal(t, [0, 48, 96])
+    # the saved best agent reproduces its validation entry (the eval-time policy is the trained controller)
+    from agents.tune_v1 import BatchScorer
+    best = json.loads((d / "best" / "best.json").read_text())
+    pol = policy_from_run(str(d / "best" / "best_model.zip"), str(d / "best" / "vecnormalize.pkl"))
+    sc = BatchScorer("RotorSLES-v1", load_split("mi8_v1", "level", "medium", "validation")[:2], seed=10_000)
+    assert sc.scores(pol.bind(sc.ctx)).mean() == pytest.approx(best["mean_reward"], abs=1e-9)
+    # more steps: the run resumes from its newest checkpoint and extends the history
+    res = subprocess.run([*run, "--total-timesteps", "5184", "--resume"], capture_output=True, text=True, cwd=ROOT,
+                         timeout=600)
+    assert res.returncode == 0, res.stderr[-2000:]
+    s2 = json.loads((d / "summary.json").read_text())
+    assert s2["env_steps"] == 5184 and s2["resumed_from"] == 48          # the last checkpoint (none after the final update)
+    with np.load(d / "eval" / "evaluations.npz") as h:
+        np.testing.assert_array_equal(h["timesteps"], [0, 48, 96, 144])
