@@ -26,7 +26,8 @@ Per task (level: RotorSLES-v1, turbulence: RotorSLESTurbulence-v1, manoeuvre: Ro
    medium test split whose condition is trimmable at that speed keeps a steady-state dynamic-stall area under
    0.5 % (the other fields of each condition as in the split). "< V" when the lowest speed already fails.
 
-Writes ``agents/policies/<preset>/v1/baselines_<difficulty>.json`` and ``docs/baselines.md`` (``--out``, ``--md``).
+Writes ``agents/policies/<preset>/v1/baselines_<difficulty>.json`` (``--out``) and ``docs/baselines.md`` (``--md``:
+this run's results with every other difficulty's shipped ones; ``--render`` rewrites it from the shipped files).
 """
 
 from __future__ import annotations
@@ -189,9 +190,12 @@ def _row(name: str, d: Mapping[str, Any], task: Mapping[str, Any]) -> str:
             f"{mean['value']:.2f} [{mean['ci_low']:.2f}, {mean['ci_high']:.2f}] |")
 
 
-def markdown(doc: Mapping[str, Any]) -> str:
+def markdown(docs: Sequence[Mapping[str, Any]]) -> str:
+    """docs/baselines.md from the results of one or more difficulties (medium first when shipped)."""
+    cmds = ", ".join("`" + d["command"] + "`" for d in docs)
     lines = ["# Fixed-law baselines on RotorSLES-v1", "",
-             "Made by `" + doc["command"] + "` (agents/baselines.py: the definitions). The laws `best_sector`, "
+             "Made by " + cmds + " (agents/baselines.py: the definitions; `python -m agents.baselines --render` "
+             "rewrites this page from the shipped results). The laws `best_sector`, "
              "`scheduled` and `fourier` were tuned on each task's train split (agents/tune_v1.py; their files in "
              "agents/policies/mi8_v1/v1 state the budgets). The reference law of each task is the best on its "
              "validation split (hinged and random excluded); every figure below is on the test split (100 "
@@ -199,7 +203,25 @@ def markdown(doc: Mapping[str, Any]) -> str:
              "hinged 0, reference 1; IQM and mean with stratified-bootstrap 95 % intervals (conditions and seeds "
              "resampled). The open-loop ceiling is the reference law's family tuned on each test condition itself "
              "from the reference law (never a reference; its budget in the JSON): a lower bound of the true "
-             "open-loop ceiling.", ""]
+             "open-loop ceiling.", "", "## Summary: mean steady-state score per step on the test split", "",
+             "| task | difficulty | reference law | reference | hinged | paper's law (`sector`) | open-loop ceiling "
+             "(normalised IQM) |", "|---|---|---|---|---|---|---|"]
+    for doc in docs:
+        for task, t in doc["tasks"].items():
+            tm, ref = t["test_mean"], t["reference"]
+            c = t["steady_state"]["policies"].get("open_loop_ceiling")
+            paper = "—" if "sector" not in tm else f"{tm['sector']:.3f}"
+            lines.append(f"| {task} | {t['difficulty']} | `{ref}` | {tm[ref]:.3f} | {tm['hinged']:.3f} | "
+                         f"{paper} | " + ("—" if c is None else f"{tm['open_loop_ceiling']:.3f} "
+                                                     f"({c['iqm']['value']:.2f})") + " |")
+    lines.append("")
+    for doc in docs:
+        lines += _sections(doc)
+    return "\n".join(lines)
+
+
+def _sections(doc: Mapping[str, Any]) -> list[str]:
+    lines: list[str] = []
     for task, t in doc["tasks"].items():
         ss = t["steady_state"]
         lines += [f"## {task} ({t['env_id']}, {t['difficulty']}): reference `{t['reference']}`", "",
@@ -240,7 +262,19 @@ def markdown(doc: Mapping[str, Any]) -> str:
                   "|---|---|"]
         lines += [f"| {k} | {v['text']} |" for k, v in sf["laws"].items()]
         lines.append("")
-    return "\n".join(lines)
+    return lines
+
+
+def shipped_docs(preset: str) -> list[dict[str, Any]]:
+    """The shipped baselines results of every difficulty, medium (the learned agents' difficulty) first."""
+    import json
+
+    out = []
+    for d in ("medium", "easy", "hard"):
+        p = SHIPPED / preset / "v1" / f"baselines_{d}.json"
+        if p.is_file():
+            out.append(json.loads(p.read_text()))
+    return out
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -253,11 +287,21 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--stall-free", action="store_true", help="also the stall-free speed of every law (level)")
     ap.add_argument("--n-boot", type=int, default=2000)
     ap.add_argument("--out", default=None, help="results JSON (default agents/policies/<preset>/v1/baselines_*.json)")
-    ap.add_argument("--md", default=str(ROOT / "docs" / "baselines.md"), help="the markdown report")
+    ap.add_argument("--md", default=str(ROOT / "docs" / "baselines.md"),
+                    help="the markdown report, of every difficulty's shipped results (default docs/baselines.md)")
+    ap.add_argument("--render", action="store_true", help="only rewrite --md from the shipped results")
     args = ap.parse_args(argv)
     if "hinged" not in args.laws:
         ap.error("--laws must include hinged (the normalisation's zero)")
     from rotor_env.io_utils import atomic_write_json, atomic_write_text
+
+    if args.render:
+        docs = shipped_docs(args.preset)
+        if not docs:
+            ap.error(f"--render: no shipped baselines_<difficulty>.json for preset {args.preset!r}")
+        atomic_write_text(Path(args.md), markdown(docs))
+        print(f"wrote {args.md} from {len(docs)} difficulties")
+        return 0
 
     def progress(m: str) -> None:
         print(f"[baselines] {m}", file=sys.stderr, flush=True)
@@ -274,8 +318,11 @@ def main(argv: list[str] | None = None) -> int:
     doc["wall_s"] = round(time.perf_counter() - t0, 1)
     out = Path(args.out) if args.out else SHIPPED / args.preset / "v1" / f"baselines_{args.difficulty}.json"
     atomic_write_json(out, doc)
-    atomic_write_text(Path(args.md), markdown(doc))
-    print(markdown(doc))
+    # the page holds every difficulty: this run's results with the other difficulties' shipped ones
+    docs = [doc] + [d for d in shipped_docs(args.preset) if d.get("difficulty") != args.difficulty]
+    docs.sort(key=lambda d: ("medium", "easy", "hard").index(d.get("difficulty", "medium")))
+    atomic_write_text(Path(args.md), markdown(docs))
+    print(markdown([doc]))
     return 0
 
 

@@ -35,8 +35,8 @@ def test_markdown_renders_every_section():
     doc = {"command": "python -m agents.baselines", "tasks": {"level": task},
            "stall_free": {"grid_kmh": [250.0, 370.0, 5.0], "limit": 0.005, "pairs": 100,
                           "laws": {"hinged": {"text": "< 250 km/h"}}}}
-    md = B.markdown(doc)
-    for s in ("reference `advancing`", "9 of 10 conditions kept", "| advancing | -0.200 | -0.210 | 1.00 [0.50, 1.50]",
+    md = B.markdown([doc])
+    for s in ("| level | medium | `advancing` | -0.210 | -0.310 | — | — |", "reference `advancing`", "9 of 10 conditions kept", "| advancing | -0.200 | -0.210 | 1.00 [0.50, 1.50]",
               "P(row > column)", "| hinged |  | 0.20 |", "Stall-free speed", "< 250 km/h"):
         assert s in md, s
 
