@@ -38,7 +38,13 @@ def main() -> int:
     ap.add_argument("--batch-size", type=int, default=2048, help="PPO minibatch (default 2048)")
     ap.add_argument("--epochs", type=int, default=2, help="PPO epochs per update (default 2)")
     ap.add_argument("--torch-threads", type=int, default=1, help="torch threads (default 1: numba has the cores)")
+    ap.add_argument("--decision", choices=("step", "revolution"), default="step",
+                    help="step: per-step PPO with the options above; revolution: train.py's v1 configuration "
+                         "(agents/configs/ppo_v1.toml: one decision a revolution on the level reference law), its "
+                         "n_envs and PPO numbers, timing as many env steps")
     a = ap.parse_args()
+    if a.decision == "revolution":
+        return _revolution(a)
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import VecNormalize
 
@@ -63,6 +69,45 @@ def main() -> int:
     else:
         print(f"PPO on RotorSLES-v1: {sps:.0f} env-steps/s end to end ({a.n_envs} rotors, n_steps {a.n_steps}, "
               f"batch {a.batch_size}, {a.epochs} epochs)")
+    return 0
+
+
+def _revolution(a: argparse.Namespace) -> int:
+    """train.py's RotorSLES-v1 default (agents.training_v1): RevolutionVecEnv + VecNormalize + PPO, as configured."""
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    from agents.revolution import RevolutionVecEnv
+    from agents.training import read_config
+    from agents.training_v1 import DEFAULT_CONFIG_V1, base_law_of, check_config_v1
+    from agents.tune_v1 import BatchScorer
+    from rotor_env.envs.v1.conditions import load_split
+    from rotor_env.envs.vector_env import RotorSLESV1SB3VecEnv
+
+    torch.set_num_threads(a.torch_threads)
+    cfg = check_config_v1(read_config(DEFAULT_CONFIG_V1))
+    n = int(cfg["train"]["n_envs"])
+    name, base = base_law_of(cfg)
+    ctx = BatchScorer("RotorSLES-v1", load_split("mi8_v1", "level", "medium", "train")[:1]).ctx
+    inner = RotorSLESV1SB3VecEnv(n, info_keys=())
+    venv = VecNormalize(RevolutionVecEnv(inner, base.bind(ctx), ctx, float(cfg["train"]["action_scale"])),
+                        gamma=cfg["ppo"]["gamma"])
+    venv.seed(0)
+    model = PPO("MlpPolicy", venv, seed=0, device="cpu", verbose=0, policy_kwargs=dict(cfg["policy_kwargs"]),
+                **cfg["ppo"])
+    per_update = n * int(cfg["ppo"]["n_steps"])                    # decisions
+    model.learn(per_update)                                       # warm-up
+    decisions = max(per_update, -(-a.timesteps // 36 // per_update) * per_update)
+    t0 = time.perf_counter()
+    model.learn(decisions, reset_num_timesteps=False)
+    sps = decisions * 36 / (time.perf_counter() - t0)
+    out = {"train_steps_per_s": round(sps, 1), "n_envs": n, "env_id": "RotorSLES-v1",
+           "config": {"algo": "PPO", "policy": "MlpPolicy", "decision": "revolution", "base_law": name,
+                      **{k: cfg["ppo"][k] for k in ("n_steps", "batch_size", "n_epochs", "gamma")},
+                      "vecnormalize": True, "torch_threads": a.torch_threads,
+                      "numba_threads": numba.get_num_threads(), "timesteps": decisions * 36}}
+    print(json.dumps(out) if a.json else f"PPO on RotorSLES-v1, one decision a revolution: {sps:.0f} env-steps/s "
+          f"end to end ({n} rotors, {per_update} decisions an update)")
     return 0
 
 
