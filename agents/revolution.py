@@ -103,12 +103,17 @@ class RevolutionPolicy(Policy):
     model's deterministic action; ``normalize(obs) -> obs_norm`` the run's VecNormalize observation map."""
 
     def __init__(self, predict: Callable[[np.ndarray], np.ndarray], normalize: Callable[[np.ndarray], np.ndarray],
-                 base: Policy, scale: float, name: str = "ppo") -> None:
+                 base: Policy, scale: float, name: str = "ppo", obs_width: int | None = None) -> None:
         self.predict, self.normalize, self.base, self.scale, self.name = predict, normalize, base, float(scale), name
+        self.obs_width = obs_width
         self._k = 0
         self._dz: np.ndarray | None = None
 
     def bind(self, ctx: PolicyContext) -> Policy:
+        width = ctx.n_blades * ctx.obs_per_blade + ctx.obs_rotor_width
+        if self.obs_width is not None and self.obs_width != width:
+            raise ValueError(f"policy {self.name!r} was trained on {self.obs_width} observation entries; this env "
+                             f"has {width} (another task's observation layout)")
         self.ctx = ctx
         self.base.bind(ctx)
         self.steps = steps_per_revolution(ctx)
@@ -135,6 +140,21 @@ def obs_normalizer(obs_rms: Any, clip_obs: float, epsilon: float) -> Callable[[n
     return normalize
 
 
+def saved_record(model_zip: Any) -> dict[str, Any]:
+    """The ``rotor_sles_env`` record saved in an SB3 model zip (its ``data`` entry; {} when it has none), read
+    without building the model."""
+    import json
+    import zipfile
+
+    with zipfile.ZipFile(model_zip) as z:
+        data = json.loads(z.read("data"))
+    rec = data.get("rotor_sles_env")
+    if isinstance(rec, dict) and ":serialized:" in rec:         # SB3 pickles what JSON cannot hold
+        from stable_baselines3.common.save_util import json_to_data
+        rec = json_to_data({"r": rec})["r"]
+    return dict(rec) if isinstance(rec, dict) else {}
+
+
 def policy_from_run(model_zip: str, vecnormalize_pkl: str, name: str = "ppo") -> RevolutionPolicy:
     """A saved revolution-level agent (agents.training_v1's artefacts: the model zip, whose ``rotor_sles_env``
     record holds the base law and scale, and its VecNormalize statistics)."""
@@ -154,4 +174,5 @@ def policy_from_run(model_zip: str, vecnormalize_pkl: str, name: str = "ppo") ->
 
     def predict(o: np.ndarray) -> np.ndarray:
         return model.predict(o, deterministic=True)[0]
-    return RevolutionPolicy(predict, obs_normalizer(vn.obs_rms, vn.clip_obs, vn.epsilon), base, meta["scale"], name)
+    return RevolutionPolicy(predict, obs_normalizer(vn.obs_rms, vn.clip_obs, vn.epsilon), base, meta["scale"], name,
+                            obs_width=int(model.observation_space.shape[0]))

@@ -74,7 +74,38 @@ def v1_policy_factory(name: str, preset: str, task: str, difficulty: str, *,
         return lambda ctx: law.bind(ctx)
     if name == "random":
         return lambda ctx: RandomLaw().bind(ctx)
+    if name == "ppo" or name.startswith("ppo:"):
+        agent = _v1_agent(name, preset, task, difficulty)
+        if agent is not None:
+            return lambda ctx: agent.bind(ctx)
     return policy_factory(name, preset, trained_without_normalization=trained_without_normalization)
+
+
+def _v1_agent(name: str, preset: str, task: str, difficulty: str) -> Policy | None:
+    """A revolution-level v1 agent (agents.revolution) for ``ppo`` (the shipped
+    ``<preset>/v1/<task>_<difficulty>_ppo/model.zip``) or ``ppo:PATH`` (a model zip, or a run folder: its
+    best/best_model.zip, else final/model.zip), with the VecNormalize statistics beside it; None when ``ppo:PATH``
+    holds a v0 (per-step) model, which agents.reporting loads."""
+    from .reporting import vecnormalize_beside
+    from .revolution import policy_from_run, saved_record
+
+    path = SHIPPED / preset / "v1" / f"{task}_{difficulty}_ppo" if name == "ppo" else Path(name[4:])
+    if path.is_dir():
+        cands = [path / "model.zip", path / "best" / "best_model.zip", path / "final" / "model.zip"]
+        model = next((c for c in cands if c.is_file()), None)
+    else:
+        model = path if path.is_file() else None
+    if model is None:
+        raise ValueError(f"policy {name!r}: no model at {str(path)!r} (expected model.zip, best/best_model.zip or "
+                         "final/model.zip); train one with `python train.py --config agents/configs/ppo_v1.toml`")
+    if saved_record(model).get("decision") != "revolution":
+        if name == "ppo":
+            raise ValueError(f"policy 'ppo': {model} is not a revolution-level RotorSLES-v1 agent")
+        return None
+    vn = vecnormalize_beside(model)
+    if vn is None:
+        raise ValueError(f"policy {name!r}: no VecNormalize statistics beside {model} (vecnormalize.pkl)")
+    return policy_from_run(str(model), str(vn), name=name)
 
 
 def law_path(preset: str, task: str, difficulty: str, law: str) -> Path:

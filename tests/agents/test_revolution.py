@@ -125,6 +125,13 @@ def test_tiny_run_starts_at_the_base_law_resumes_and_reproduces(tmp_path):
     pol = policy_from_run(str(d / "best" / "best_model.zip"), str(d / "best" / "vecnormalize.pkl"))
     sc = BatchScorer("RotorSLES-v1", load_split("mi8_v1", "level", "medium", "validation")[:2], seed=10_000)
     assert sc.scores(pol.bind(sc.ctx)).mean() == pytest.approx(best["mean_reward"], abs=1e-9)
+    # eval.py's name for it: ppo:RUN_FOLDER (its best model); a v1 agent refuses another task's observation layout
+    from agents.tune_v1 import v1_policy_factory
+    by_name = v1_policy_factory(f"ppo:{d}", "mi8_v1", "level", "medium")(sc.ctx)
+    assert sc.scores(by_name).mean() == pytest.approx(best["mean_reward"], abs=1e-9)
+    turb = BatchScorer("RotorSLESTurbulence-v1", load_split("mi8_v1", "turbulence", "medium", "train")[:1])
+    with pytest.raises(ValueError, match="observation entries"):
+        v1_policy_factory(f"ppo:{d}", "mi8_v1", "turbulence", "medium")(turb.ctx)
     # more steps: the run resumes from its newest checkpoint and extends the history
     res = subprocess.run([*run, "--total-timesteps", "5184", "--resume"], capture_output=True, text=True, cwd=ROOT,
                          timeout=600)
