@@ -22,7 +22,6 @@ fixed law's score and can only move from there by what the offsets win.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Mapping
 from typing import Any
 
@@ -42,6 +41,40 @@ def steps_per_revolution(ctx: PolicyContext) -> int:
     return int(round(s))
 
 
+#: the default offset per unit action of a sector-family law's numbers in their own units (start edge deg, width
+#: deg, ramp width deg, level as a fraction of C_max), and of a Fourier schedule's coefficients (logits: a unit
+#: offset on a coefficient moves the lock fraction σ(g) by at most 0.25 of it, so 0.2 moves it by ≤ 0.05)
+SECTOR_UNIT_ACTION = (10.0, 10.0, 10.0, 0.1)
+FOURIER_UNIT_ACTION = 0.2
+
+
+def default_scale(base: Policy) -> np.ndarray:
+    """Logit units per unit action for each of the base law's offsets (train.action_scale = "auto"). A sector
+    law's logits are very unequally sensitive at a tuned point (the mi8 level law: 11.6° of start edge but 87° of
+    width per logit unit), so one logit scale for all made a 0.22-unit exploration cost 1.5 per step in the window
+    against 0.23 at zero offsets; here a unit action moves each number by SECTOR_UNIT_ACTION at the law's mean
+    condition (its intercepts), through the logistic's slope there."""
+    from .schedules import SECTOR_BOUNDS, FourierLaw, ScheduledSectorLaw, sigmoid
+
+    if isinstance(base, FourierLaw):
+        return np.full(base.n_offsets, FOURIER_UNIT_ACTION)
+    if isinstance(base, ScheduledSectorLaw):
+        p = np.asarray(sigmoid(base.coef[:, 0]))
+        span = np.array([hi - lo for _, lo, hi in SECTOR_BOUNDS])
+        slope = np.maximum(span * p * (1.0 - p), 1e-3 * span)      # number per logit unit
+        return np.asarray(SECTOR_UNIT_ACTION) / slope
+    raise ValueError(f"base law {base.name!r}: no default offset scale (a sector-family or Fourier law)")
+
+
+def check_scale(scale: Any, k: int) -> np.ndarray:
+    """A scale (one number, or one per offset) as a (k,) array of finite numbers > 0."""
+    a = np.broadcast_to(np.asarray(scale, dtype=float), (k,)) if np.ndim(scale) == 0 else np.asarray(scale, float)
+    if a.shape != (k,) or not np.all(np.isfinite(a)) or not np.all(a > 0):
+        raise ValueError(f"action scale = {scale!r} must be a number or {k} numbers, each finite and > 0 (logit "
+                         "units per unit action)")
+    return np.array(a, dtype=float)
+
+
 def _offsets_of(base: Policy) -> int:
     n = getattr(base, "n_offsets", None)
     if n is None:
@@ -53,13 +86,12 @@ def _offsets_of(base: Policy) -> int:
 class RevolutionVecEnv(VecEnvWrapper):
     """One decision per revolution on top of ``base`` (module docstring). ``venv``: a RotorSLESV1SB3VecEnv (its
     ``info_keys=()`` is enough); ``base``: a tuned law bound to the env's PolicyContext; ``scale``: logit units per
-    unit action."""
+    unit action (one number, or one per offset: :func:`default_scale`)."""
 
-    def __init__(self, venv: Any, base: Policy, ctx: PolicyContext, scale: float) -> None:
-        if not (math.isfinite(scale) and scale > 0):
-            raise ValueError(f"scale = {scale!r} must be a finite number > 0 (logit units per unit action)")
-        self.base, self.ctx, self.scale = base, ctx, float(scale)
+    def __init__(self, venv: Any, base: Policy, ctx: PolicyContext, scale: Any) -> None:
+        self.base, self.ctx = base, ctx
         self.k = _offsets_of(base)
+        self.scale = check_scale(scale, self.k)
         self.steps = steps_per_revolution(ctx)
         super().__init__(venv, observation_space=venv.observation_space,
                          action_space=spaces.Box(-1.0, 1.0, (self.k,), dtype=np.float32))
@@ -98,13 +130,37 @@ class RevolutionVecEnv(VecEnvWrapper):
         return obs, (total / self.steps).astype(np.float32), ended, infos
 
 
+class ModelPredictor:
+    """An SB3 model's deterministic action, called once a revolution; a recurrent one (sb3-contrib RecurrentPPO)
+    keeps its LSTM state between calls, cleared by ``reset()`` at an episode's start."""
+
+    def __init__(self, model: Any) -> None:
+        self.model = model
+        self.recurrent = hasattr(model.policy, "lstm_actor")
+        self.reset()
+
+    def reset(self) -> None:
+        self.state: Any = None
+        self.start = True
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        if not self.recurrent:
+            return self.model.predict(obs, deterministic=True)[0]
+        n = obs.shape[0] if obs.ndim == 2 else 1
+        a, self.state = self.model.predict(obs, state=self.state, episode_start=np.full(n, self.start),
+                                           deterministic=True)
+        self.start = False
+        return a
+
+
 class RevolutionPolicy(Policy):
     """A trained revolution-level agent as a Policy (module docstring). ``predict(obs_norm) -> actions`` is the
     model's deterministic action; ``normalize(obs) -> obs_norm`` the run's VecNormalize observation map."""
 
     def __init__(self, predict: Callable[[np.ndarray], np.ndarray], normalize: Callable[[np.ndarray], np.ndarray],
-                 base: Policy, scale: float, name: str = "ppo", obs_width: int | None = None) -> None:
-        self.predict, self.normalize, self.base, self.scale, self.name = predict, normalize, base, float(scale), name
+                 base: Policy, scale: Any, name: str = "ppo", obs_width: int | None = None) -> None:
+        self.predict, self.normalize, self.base, self.name = predict, normalize, base, name
+        self.scale = check_scale(scale, _offsets_of(base))
         self.obs_width = obs_width
         self._k = 0
         self._dz: np.ndarray | None = None
@@ -122,6 +178,8 @@ class RevolutionPolicy(Policy):
     def reset(self, seed: int | None = None) -> None:
         self._k = 0
         self._dz = None
+        if hasattr(self.predict, "reset"):
+            self.predict.reset()
 
     def act(self, obs: np.ndarray) -> np.ndarray:
         if self._k % self.steps == 0:
@@ -160,19 +218,16 @@ def policy_from_run(model_zip: str, vecnormalize_pkl: str, name: str = "ppo") ->
     record holds the base law and scale, and its VecNormalize statistics)."""
     import pickle
 
-    from stable_baselines3 import PPO
-
     from .schedules import law_from_dict
+    from .training_v1 import algo_class
 
-    model = PPO.load(model_zip, device="cpu")
-    meta: Mapping[str, Any] = getattr(model, "rotor_sles_env", None) or {}
+    meta: Mapping[str, Any] = saved_record(model_zip)
     if meta.get("decision") != "revolution":
         raise ValueError(f"{model_zip}: not a revolution-level RotorSLES-v1 agent (its record: {dict(meta)})")
+    model = algo_class(meta.get("algo", "ppo")).load(model_zip, device="cpu")
     with open(vecnormalize_pkl, "rb") as fh:
         vn = pickle.load(fh)
     base = law_from_dict(meta["base_law"], meta.get("base_law_name"))
-
-    def predict(o: np.ndarray) -> np.ndarray:
-        return model.predict(o, deterministic=True)[0]
+    predict = ModelPredictor(model)
     return RevolutionPolicy(predict, obs_normalizer(vn.obs_rms, vn.clip_obs, vn.epsilon), base, meta["scale"], name,
                             obs_width=int(model.observation_space.shape[0]))

@@ -99,30 +99,32 @@ _PPO_RANGES = {"learning_rate": ("float", 0.0, 1.0, True), "n_steps": ("int", 2,
                "vf_coef": ("float", 0.0, 100.0, False), "max_grad_norm": ("float", 0.0, 1e6, True)}
 
 
-def _check_ppo_section(cfg: dict[str, Any]) -> None:
-    """[ppo] holds stable_baselines3.PPO keyword arguments: unknown names and out-of-range values are refused
-    here, with the allowed names or range, rather than as a traceback (or NaN) from inside SB3."""
+def _check_ppo_section(cfg: dict[str, Any], section: str = "ppo", algo: Any = None) -> None:
+    """[ppo] holds stable_baselines3.PPO keyword arguments (``section``/``algo``: another algorithm's table and
+    class, agents.training_v1): unknown names and out-of-range values are refused here, with the allowed names or
+    range, rather than as a traceback (or NaN) from inside SB3."""
     import inspect
 
     from stable_baselines3 import PPO
 
     from rotor_env.config import ConfigError, check_integer, check_number
 
-    allowed = set(inspect.signature(PPO.__init__).parameters) - {"self", "policy", "env", "policy_kwargs", "seed",
+    cls = algo or PPO
+    allowed = set(inspect.signature(cls.__init__).parameters) - {"self", "policy", "env", "policy_kwargs", "seed",
                                                                    "device", "verbose", "tensorboard_log",
                                                                    "_init_setup_model"}
-    unknown = sorted(set(cfg.get("ppo", {})) - allowed)
+    unknown = sorted(set(cfg.get(section, {})) - allowed)
     if unknown:
-        raise ValueError(f"[ppo] unknown PPO argument(s) {unknown}; allowed: {sorted(allowed)}")
-    for name, value in cfg.get("ppo", {}).items():
-        if name not in _PPO_RANGES:
+        raise ValueError(f"[{section}] unknown {cls.__name__} argument(s) {unknown}; allowed: {sorted(allowed)}")
+    for name, value in cfg.get(section, {}).items():
+        if name not in _PPO_RANGES or (isinstance(value, str) and value.startswith("auto")):   # SAC's ent_coef
             continue
         kind, lo, hi, lo_open = _PPO_RANGES[name]
         try:
             if kind == "int":
-                check_integer(f"ppo.{name}", value, lo, hi)
+                check_integer(f"{section}.{name}", value, lo, hi)
             else:
-                check_number(f"ppo.{name}", value, lo, hi, lo_open=lo_open)
+                check_number(f"{section}.{name}", value, lo, hi, lo_open=lo_open)
         except ConfigError as exc:
             raise ValueError(str(exc)) from None
     for name in ("hidden", "layers"):
@@ -154,7 +156,8 @@ def latest_checkpoint(run_dir: Path) -> tuple[int, Path, Path] | None:
     return found[0] if found else None
 
 
-def _load_newest_intact(run_dir: Path, venv: Any, meta: dict[str, Any]) -> tuple[int, Any, Any] | None:
+def _load_newest_intact(run_dir: Path, venv: Any, meta: dict[str, Any], algo: Any = None
+                        ) -> tuple[int, Any, Any] | None:
     """(steps, VecNormalize-wrapped env, PPO model) from the newest checkpoint that loads; a truncated or
     unreadable newer one (a kill while it was written, before writes were atomic) is skipped with a line saying
     which and why. A checkpoint that loads but was trained on another env (``meta``, agents.training.env_metadata)
@@ -162,9 +165,10 @@ def _load_newest_intact(run_dir: Path, venv: Any, meta: dict[str, Any]) -> tuple
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import VecNormalize
 
+    cls = algo or PPO
     for steps, model_zip, vn_pkl in checkpoints(run_dir):
         try:
-            saved = PPO.load(str(model_zip), device="cpu")
+            saved = cls.load(str(model_zip), device="cpu")
             wrapped = VecNormalize.load(str(vn_pkl), venv)
         except Exception as exc:  # noqa: BLE001 - any unreadable file: a corrupt zip, pickle or array
             print(f"{run_dir}: skipped the checkpoint at {steps} steps ({model_zip.name}): "
@@ -175,7 +179,7 @@ def _load_newest_intact(run_dir: Path, venv: Any, meta: dict[str, Any]) -> tuple
             raise ValueError(f"{run_dir}: its checkpoints were trained on {trained_on or saved.observation_space}, "
                              f"the config now gives {meta}: resume with the run's own config, or train into a new "
                              "folder")
-        return steps, wrapped, PPO.load(str(model_zip), env=wrapped, device="cpu")
+        return steps, wrapped, cls.load(str(model_zip), env=wrapped, device="cpu")
     return None
 
 

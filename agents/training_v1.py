@@ -30,12 +30,33 @@ from typing import Any
 import numpy as np
 
 from . import training as t0
+from rotor_env.envs.v1.batch import PRE_WINDOW_WEIGHT as PRE_WINDOW_DEFAULT    # the env's own, when [env] sets none
+
 from .callbacks import Validation
 
 DEFAULT_CONFIG_V1 = Path(__file__).parent / "configs" / "ppo_v1.toml"
 V1_IDS = ("RotorSLES-v1", "RotorSLESTurbulence-v1", "RotorSLESManoeuvre-v1")
 _TRAIN_INT = (("total_timesteps", 1), ("n_envs", 1), ("checkpoint_freq", 1), ("eval_freq", 1),
               ("eval_conditions", 1))
+
+
+#: train.algo -> the config table holding its keyword arguments
+ALGOS = ("ppo", "sac", "recurrent_ppo")
+
+
+def algo_class(name: str) -> Any:
+    """The SB3 class of ``train.algo``: PPO and SAC (stable-baselines3), RecurrentPPO (sb3-contrib: an LSTM policy,
+    the recurrent agent of issue "learned agents")."""
+    if name == "ppo":
+        from stable_baselines3 import PPO
+        return PPO
+    if name == "sac":
+        from stable_baselines3 import SAC
+        return SAC
+    if name == "recurrent_ppo":
+        from sb3_contrib import RecurrentPPO
+        return RecurrentPPO
+    raise ValueError(f"train.algo = {name!r} is not allowed: one of {list(ALGOS)}")
 
 
 def is_v1_config(cfg: dict[str, Any]) -> bool:
@@ -52,9 +73,9 @@ def check_config_v1(cfg: dict[str, Any]) -> dict[str, Any]:
                          "RotorSLES-v0 with agents/configs/ppo.toml)")
     if env.get("difficulty", "medium") not in DIFFICULTIES:
         raise ValueError(f"env.difficulty = {env.get('difficulty')!r} is not allowed: one of {list(DIFFICULTIES)}")
-    unknown = sorted(set(env) - {"env_id", "difficulty", "preset"})
+    unknown = sorted(set(env) - {"env_id", "difficulty", "preset", "pre_window_weight"})
     if unknown:
-        raise ValueError(f"[env] unknown key(s) {unknown}: env_id, difficulty, preset")
+        raise ValueError(f"[env] unknown key(s) {unknown}: env_id, difficulty, preset, pre_window_weight")
     for k, lo in _TRAIN_INT:
         if not isinstance(t.get(k), int) or isinstance(t.get(k), bool) or t[k] < lo:
             raise ValueError(f"train.{k} = {t.get(k)!r} must be an integer >= {lo}")
@@ -63,10 +84,18 @@ def check_config_v1(cfg: dict[str, Any]) -> dict[str, Any]:
     if t.get("base_law", "reference") not in ("reference", "best_sector", "scheduled", "fourier"):
         raise ValueError(f"train.base_law = {t.get('base_law')!r} is not allowed: 'reference', 'best_sector', "
                          "'scheduled' or 'fourier'")
-    scale = t.get("action_scale", 1.0)
-    if not isinstance(scale, (int, float)) or isinstance(scale, bool) or not (0.0 < float(scale) <= 10.0):
-        raise ValueError(f"train.action_scale = {scale!r} must be a number in (0, 10] (logit units per unit action)")
-    t0._check_ppo_section(cfg)
+    scale = t.get("action_scale", "auto")
+    nums = scale if isinstance(scale, list) else [scale]
+    if scale != "auto" and not all(isinstance(x, (int, float)) and not isinstance(x, bool) and 0.0 < float(x) <= 10.0
+                                   for x in nums):
+        raise ValueError(f"train.action_scale = {scale!r} must be 'auto', a number in (0, 10] or a list of them, one "
+                         "per offset (logit units per unit action)")
+    pw = env.get("pre_window_weight", None)
+    if pw is not None and not (isinstance(pw, (int, float)) and not isinstance(pw, bool) and 0.0 <= pw <= 1.0):
+        raise ValueError(f"env.pre_window_weight = {pw!r} must be a number in [0, 1] (the training reward's weight "
+                         "before the scoring window; the score is the window's alone)")
+    algo = t.get("algo", "ppo")
+    t0._check_ppo_section(cfg, algo, algo_class(algo))
     return cfg
 
 
@@ -106,7 +135,17 @@ def env_metadata_v1(venv: Any, cfg: dict[str, Any], base_name: str, base: Any) -
             "obs_rotor_width": int(venv.get_attr("obs_rotor_width")[0]),
             "obs_names": list(venv.get_attr("obs_names")[0]),
             "decision": "revolution", "base_law_name": base_name, "base_law": base.to_dict(),
-            "scale": float(cfg["train"].get("action_scale", 1.0))}
+            "scale": [float(x) for x in run_scale(cfg, base)],
+            "pre_window_weight": float(env.get("pre_window_weight", PRE_WINDOW_DEFAULT)),
+            "algo": str(cfg["train"].get("algo", "ppo"))}
+
+
+def run_scale(cfg: dict[str, Any], base: Any) -> np.ndarray:
+    """The run's offset scale per offset: train.action_scale ('auto': agents.revolution.default_scale)."""
+    from .revolution import _offsets_of, check_scale, default_scale
+
+    s = cfg["train"].get("action_scale", "auto")
+    return default_scale(base) if s == "auto" else check_scale(s, _offsets_of(base))
 
 
 class WindowValidation(Validation):
@@ -122,12 +161,12 @@ class WindowValidation(Validation):
             self._evaluate(0)                         # the start: the base law (the residual is zero)
 
     def _episodes(self) -> tuple[list[float], list[int]]:
-        from .revolution import RevolutionPolicy, obs_normalizer
+        from .revolution import ModelPredictor, RevolutionPolicy, obs_normalizer
 
         vn = self.model.get_vec_normalize_env()
         rms = copy.deepcopy(vn.obs_rms)
-        pol = RevolutionPolicy(lambda o: self.model.predict(o, deterministic=True)[0],
-                               obs_normalizer(rms, vn.clip_obs, vn.epsilon), self.base, self.scale)
+        pol = RevolutionPolicy(ModelPredictor(self.model), obs_normalizer(rms, vn.clip_obs, vn.epsilon), self.base,
+                               self.scale)
         scores = self.scorer.scores(pol.bind(self.scorer.ctx))
         return [float(x) for x in scores], [self.scorer.h] * len(scores)
 
@@ -136,7 +175,6 @@ def train_one_v1(cfg: dict[str, Any], run_dir: str | Path, seed: int, *, resume:
                  progress_bar: bool | None = None) -> dict[str, Any]:
     """Train one seed into ``run_dir`` (module docstring); returns the summary (also run_dir/summary.json)."""
     import torch
-    from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
     from rotor_env.envs.v1.conditions import SPLITS, load_split
@@ -153,7 +191,7 @@ def train_one_v1(cfg: dict[str, Any], run_dir: str | Path, seed: int, *, resume:
     t_cfg, env = cfg["train"], cfg["env"]
     preset, diff, env_id = env.get("preset", "mi8_v1"), env.get("difficulty", "medium"), env["env_id"]
     base_name, base = base_law_of(cfg)
-    scale = float(t_cfg.get("action_scale", 1.0))
+    scale = run_scale(cfg, base)
     val_conds = load_split(preset, task_of(env_id), diff, SPLITS[1])[:t_cfg["eval_conditions"]]
     scorer = BatchScorer(env_id, val_conds, difficulty=diff, seed=10_000, batch=min(len(val_conds), 50))
     base.bind(scorer.ctx)
@@ -165,13 +203,16 @@ def train_one_v1(cfg: dict[str, Any], run_dir: str | Path, seed: int, *, resume:
         return finished
     run_dir.mkdir(parents=True, exist_ok=True)
     task = task_of(env_id)
-    inner = RotorSLESV1SB3VecEnv(t_cfg["n_envs"], preset=preset, task=task, difficulty=diff, info_keys=())
+    inner = RotorSLESV1SB3VecEnv(t_cfg["n_envs"], preset=preset, task=task, difficulty=diff, info_keys=(),
+                                 pre_window_weight=float(env.get("pre_window_weight", PRE_WINDOW_DEFAULT)))
     inner.seed(seed)
     venv = VecMonitor(RevolutionVecEnv(inner, base, scorer.ctx, scale))
     meta = env_metadata_v1(inner, cfg, base_name, base)
     if resume:
         t0._remove_partial_writes(run_dir)
-    ckpt = t0._load_newest_intact(run_dir, venv, meta) if resume else None
+    algo = str(t_cfg.get("algo", "ppo"))
+    cls = algo_class(algo)
+    ckpt = t0._load_newest_intact(run_dir, venv, meta, cls) if resume else None
     if resume and ckpt is None:
         print(f"{run_dir}: no checkpoint that loads: starting this seed fresh", flush=True)
     if ckpt is not None:
@@ -182,15 +223,17 @@ def train_one_v1(cfg: dict[str, Any], run_dir: str | Path, seed: int, *, resume:
         done, history = 0, cb.EvalHistory()
         venv = VecNormalize(venv, norm_obs=True, norm_reward=True, clip_obs=10.0, gamma=cfg["ppo"].get("gamma", 0.99))
         pk = dict(cfg.get("policy_kwargs", {}))
-        model = PPO("MlpPolicy", venv, seed=seed, device="cpu", verbose=0, policy_kwargs=pk,
-                    tensorboard_log=str(run_dir / "tb"), **cfg["ppo"])
+        model = cls("MlpLstmPolicy" if algo == "recurrent_ppo" else "MlpPolicy", venv, seed=seed, device="cpu",
+                    verbose=0, policy_kwargs=pk, tensorboard_log=str(run_dir / "tb"), **cfg.get(algo, {}))
         # the residual starts at zero: the deterministic agent is the base law exactly at step 0 (its validation
-        # entry), and exploration (log_std_init) spreads around it
+        # entry), and exploration (log_std_init, SAC's entropy) spreads around it
+        head = model.actor.mu if algo == "sac" else model.policy.action_net
         with torch.no_grad():
-            model.policy.action_net.weight.zero_()
-            model.policy.action_net.bias.zero_()
+            head.weight.zero_()
+            head.bias.zero_()
     model.rotor_sles_env = meta
-    rollout = int(model.n_steps) * int(t_cfg["n_envs"])
+    # the writers fire at a rollout's start: PPO's rollout is n_steps decisions per rotor, SAC's train_freq
+    rollout = int(getattr(model, "n_steps", 0) or model.train_freq.frequency) * int(t_cfg["n_envs"])
     validation = WindowValidation(scorer, base, scale, run_dir,
                                   cb.grid_interval(max(1, t_cfg["eval_freq"] // spr), rollout), history)
     callbacks = [validation, cb.AtomicCheckpoint(run_dir, cb.grid_interval(max(1, t_cfg["checkpoint_freq"] // spr),
@@ -199,7 +242,7 @@ def train_one_v1(cfg: dict[str, Any], run_dir: str | Path, seed: int, *, resume:
     wall0 = time.perf_counter()
     if remaining > 0:
         model.learn(total_timesteps=remaining, callback=callbacks, reset_num_timesteps=ckpt is None,
-                    tb_log_name="ppo", progress_bar=t_cfg.get("progress_bar", True) if progress_bar is None
+                    tb_log_name=algo, progress_bar=t_cfg.get("progress_bar", True) if progress_bar is None
                     else progress_bar)
     wall = time.perf_counter() - wall0
     cb.save_statistics(venv, run_dir / "final" / "vecnormalize.pkl")

@@ -79,7 +79,7 @@ def _revolution(a: argparse.Namespace) -> int:
 
     from agents.revolution import RevolutionVecEnv
     from agents.training import read_config
-    from agents.training_v1 import DEFAULT_CONFIG_V1, base_law_of, check_config_v1
+    from agents.training_v1 import DEFAULT_CONFIG_V1, base_law_of, check_config_v1, run_scale
     from agents.tune_v1 import BatchScorer
     from rotor_env.envs.v1.conditions import load_split
     from rotor_env.envs.vector_env import RotorSLESV1SB3VecEnv
@@ -90,7 +90,7 @@ def _revolution(a: argparse.Namespace) -> int:
     name, base = base_law_of(cfg)
     ctx = BatchScorer("RotorSLES-v1", load_split("mi8_v1", "level", "medium", "train")[:1]).ctx
     inner = RotorSLESV1SB3VecEnv(n, info_keys=())
-    venv = VecNormalize(RevolutionVecEnv(inner, base.bind(ctx), ctx, float(cfg["train"]["action_scale"])),
+    venv = VecNormalize(RevolutionVecEnv(inner, base.bind(ctx), ctx, run_scale(cfg, base)),
                         gamma=cfg["ppo"]["gamma"])
     venv.seed(0)
     model = PPO("MlpPolicy", venv, seed=0, device="cpu", verbose=0, policy_kwargs=dict(cfg["policy_kwargs"]),

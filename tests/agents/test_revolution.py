@@ -93,7 +93,8 @@ def test_config_errors_name_the_field():
 
     for item, msg in (("env.env_id='RotorSLES-v9'", r"env\.env_id = 'RotorSLES-v9' is not allowed"),
                       ("train.base_law='hinged'", r"train\.base_law = 'hinged' is not allowed"),
-                      ("train.action_scale=0", r"train\.action_scale = 0 must be a number in \(0, 10\]"),
+                      ("train.action_scale=0", r"train\.action_scale = 0 must be 'auto', a number in \(0, 10\]"),
+                      ("env.pre_window_weight=2", r"env\.pre_window_weight = 2 must be a number in \[0, 1\]"),
                       ("train.eval_conditions=0", r"train\.eval_conditions = 0 must be an integer >= 1"),
                       ("env.difficulty='extreme'", r"env\.difficulty = 'extreme' is not allowed")):
         with pytest.raises(ValueError, match=msg):
@@ -140,3 +141,27 @@ def test_tiny_run_starts_at_the_base_law_resumes_and_reproduces(tmp_path):
     assert s2["env_steps"] == 5184 and s2["resumed_from"] == 48          # the last checkpoint (none after the final update)
     with np.load(d / "eval" / "evaluations.npz") as h:
         np.testing.assert_array_equal(h["timesteps"], [0, 48, 96, 144])
+
+
+@pytest.mark.parametrize("algo", ["sac", "recurrent_ppo"])
+def test_sac_and_recurrent_agents_start_at_the_base_law_and_reproduce(tmp_path, algo):
+    # SAC's actor mean and RecurrentPPO's action head start at zero as PPO's does; the saved agent (a recurrent one
+    # with its LSTM state carried from revolution to revolution) reproduces its validation entry
+    from agents.tune_v1 import BatchScorer, v1_policy_factory
+
+    out = tmp_path / algo
+    res = subprocess.run([sys.executable, str(ROOT / "train.py"), "--out", str(out), *TINY, "--set",
+                          f'train.algo="{algo}"', "--set", "sac.learning_starts=16", "--set",
+                          "recurrent_ppo.batch_size=48", "--total-timesteps", "3456"],
+                         capture_output=True, text=True, cwd=ROOT, timeout=600)
+    assert res.returncode == 0, res.stderr[-2000:]
+    d = out / "seed_0"
+    s = json.loads((d / "summary.json").read_text())
+    assert s["env"]["algo"] == algo
+    with np.load(d / "eval" / "evaluations.npz") as h:
+        assert h["timesteps"][0] == 0
+        assert h["results"][0].mean() == pytest.approx(s["base_law_validation_score"], abs=1e-12)
+        last = h["results"][-1].mean()
+    sc = BatchScorer("RotorSLES-v1", load_split("mi8_v1", "level", "medium", "validation")[:2], seed=10_000)
+    final = v1_policy_factory(f"ppo:{d / 'final' / 'model.zip'}", "mi8_v1", "level", "medium")(sc.ctx)
+    assert sc.scores(final).mean() == pytest.approx(last, abs=1e-9)        # the final model is the last evaluated
