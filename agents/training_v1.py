@@ -29,9 +29,9 @@ from typing import Any
 
 import numpy as np
 
-from . import training as t0
-from rotor_env.envs.v1.batch import PRE_WINDOW_WEIGHT as PRE_WINDOW_DEFAULT    # the env's own, when [env] sets none
+from rotor_env.envs.v1.batch import PRE_WINDOW_WEIGHT as PRE_WINDOW_DEFAULT  # the env's own, when [env] sets none
 
+from . import training as t0
 from .callbacks import Validation
 
 DEFAULT_CONFIG_V1 = Path(__file__).parent / "configs" / "ppo_v1.toml"
