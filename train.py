@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import shlex
 import sys
 from pathlib import Path
 
@@ -75,8 +76,9 @@ def main(argv: list[str] | None = None) -> int:
     for s in seeds:
         print(f"training seed {s} -> {out / f'seed_{s}'}", flush=True)
         try:
+            kw = {"command": "python train.py " + shlex.join(sys.argv[1:] if argv is None else argv)} if v1 else {}
             summary = (train_one_v1 if v1 else train_one)(cfg, out / f"seed_{s}", s, resume=args.resume,
-                                                         progress_bar=False if args.no_progress else None)
+                                                         progress_bar=False if args.no_progress else None, **kw)
         except ValueError as exc:                     # a config the env refuses, a run trained on another env
             print(f"train.py: error: {exc}", file=sys.stderr)
             return 2

@@ -172,7 +172,7 @@ class WindowValidation(Validation):
 
 
 def train_one_v1(cfg: dict[str, Any], run_dir: str | Path, seed: int, *, resume: bool = False,
-                 progress_bar: bool | None = None) -> dict[str, Any]:
+                 progress_bar: bool | None = None, command: str | None = None) -> dict[str, Any]:
     """Train one seed into ``run_dir`` (module docstring); returns the summary (also run_dir/summary.json)."""
     import torch
     from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
@@ -256,7 +256,7 @@ def train_one_v1(cfg: dict[str, Any], run_dir: str | Path, seed: int, *, resume:
                "best_mean_reward": None if best is None else t0._finite_or_none(best[1]),
                "best_timesteps": None if best is None else best[0],
                "evaluations": len(validation.history.timesteps),
-               "final_policy_sha256": t0._policy_hash(model)}
+               "final_policy_sha256": t0._policy_hash(model), "command": command}
     atomic_write_json(run_dir / "summary.json", summary)
     venv.close()
     return json.loads(json.dumps(summary))

@@ -130,6 +130,13 @@ def test_tiny_run_starts_at_the_base_law_resumes_and_reproduces(tmp_path):
     from agents.tune_v1 import v1_policy_factory
     by_name = v1_policy_factory(f"ppo:{d}", "mi8_v1", "level", "medium")(sc.ctx)
     assert sc.scores(by_name).mean() == pytest.approx(best["mean_reward"], abs=1e-9)
+    # shipped: the manifest's hashes are the files', and the shipped agent flies as ppo:DEST with the same score
+    from agents.ship_v1 import sha256, ship
+    m = ship([d], dest=tmp_path / "shipped")
+    assert m["files"]["model.zip"] == sha256(tmp_path / "shipped" / "model.zip")
+    assert m["selected"]["validation_score"] == best["mean_reward"] and "train.py" in m["training"]["command"]
+    shipped = v1_policy_factory(f"ppo:{tmp_path / 'shipped'}", "mi8_v1", "level", "medium")(sc.ctx)
+    assert sc.scores(shipped).mean() == pytest.approx(best["mean_reward"], abs=1e-9)
     turb = BatchScorer("RotorSLESTurbulence-v1", load_split("mi8_v1", "turbulence", "medium", "train")[:1])
     with pytest.raises(ValueError, match="observation entries"):
         v1_policy_factory(f"ppo:{d}", "mi8_v1", "turbulence", "medium")(turb.ctx)
