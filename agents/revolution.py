@@ -22,12 +22,12 @@ fixed law's score and can only move from there by what the offsets win.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
 from gymnasium import spaces
-from stable_baselines3.common.vec_env import VecEnvWrapper
+from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
 
 from .base import Policy, PolicyContext
 
@@ -128,6 +128,67 @@ class RevolutionVecEnv(VecEnvWrapper):
                 obs[i] = o
         self._obs = obs
         return obs, (total / self.steps).astype(np.float32), ended, infos
+
+
+class PairedRevolutionVecEnv(RevolutionVecEnv):
+    """:class:`RevolutionVecEnv` whose reward is the agent's improvement over the base law on the same episode:
+    ``venv`` holds 2n rotors; rotor i + n (the twin) flies rotor i's condition and reset seed with zero offsets in
+    lockstep, and the reward is rotor i's revolution mean minus its twin's. The subtracted term does not depend on
+    the agent's actions, so the optimal policy is unchanged; what it removes is the condition's share of the return
+    (the window score ranges over −0.1 … −1 per step across conditions, the offsets move it by about 0.01), which
+    otherwise swamps the advantage. The wrapper draws the conditions itself (uniformly from ``conditions``, with
+    its own generator seeded by ``seed``) so that a pair always shares one. A pair's episode ends when either
+    rotor's does; the agent's is then truncated (``TimeLimit.truncated``) if only the twin's ended."""
+
+    def __init__(self, venv: Any, base: Policy, ctx: PolicyContext, scale: Any, conditions: Sequence[Mapping],
+                 seed: int = 0) -> None:
+        if venv.num_envs % 2 or venv.num_envs < 2:
+            raise ValueError(f"a paired env needs an even number of rotors (agents and twins), got {venv.num_envs}")
+        super().__init__(venv, base, ctx, scale)
+        self.n = venv.num_envs // 2
+        VecEnv.__init__(self, self.n, venv.observation_space, self.action_space)     # n agents seen from outside
+        self.conditions = [dict(c) for c in conditions]
+        if not self.conditions:
+            raise ValueError("a paired env needs the conditions to draw from")
+        self.rng = np.random.default_rng(seed)
+        self._actions = np.zeros((self.n, self.k))
+        self._all: np.ndarray | None = None
+
+    def _pair_reset(self, i: int, obs_all: np.ndarray) -> None:
+        c = self.conditions[int(self.rng.integers(len(self.conditions)))]
+        s = int(self.rng.integers(2**31 - 1))
+        for j in (i, i + self.n):
+            obs_all[j] = self.venv.env_method("reset", seed=s, options={"condition": dict(c)}, indices=[j])[0][0]
+
+    def reset(self) -> np.ndarray:
+        obs = np.array(self.venv.reset(), copy=True)
+        for i in range(self.n):
+            self._pair_reset(i, obs)
+        self._all = obs
+        return obs[:self.n].copy()
+
+    def step_wait(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[dict]]:
+        n = self.n
+        dz = np.concatenate([self.scale * self._actions, np.zeros((n, self.k))])
+        obs = self._all
+        total = np.zeros(2 * n)
+        ended = np.zeros(2 * n, bool)
+        infos: list[dict] = [{} for _ in range(n)]
+        for _ in range(self.steps):
+            obs, r, done, inf = self.venv.step(self.base.act(obs, dz).astype(np.float32))
+            total += np.where(ended, 0.0, r)
+            for i in np.flatnonzero(done & ~ended):
+                ended[i] = True
+                if i < n:
+                    infos[i] = dict(inf[i])
+        obs = np.array(obs, copy=True)
+        pair_end = ended[:n] | ended[n:]
+        for i in np.flatnonzero(pair_end):
+            if not ended[i]:                          # the twin's episode ended first: the agent's is cut here
+                infos[i] = {"terminal_observation": obs[i].copy(), "TimeLimit.truncated": True, "twin_ended": True}
+            self._pair_reset(int(i), obs)
+        self._all = obs
+        return obs[:n].copy(), ((total[:n] - total[n:]) / self.steps).astype(np.float32), pair_end, infos
 
 
 class ModelPredictor:

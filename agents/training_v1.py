@@ -94,6 +94,8 @@ def check_config_v1(cfg: dict[str, Any]) -> dict[str, Any]:
     if pw is not None and not (isinstance(pw, (int, float)) and not isinstance(pw, bool) and 0.0 <= pw <= 1.0):
         raise ValueError(f"env.pre_window_weight = {pw!r} must be a number in [0, 1] (the training reward's weight "
                          "before the scoring window; the score is the window's alone)")
+    if not isinstance(t.get("paired_baseline", False), bool):
+        raise ValueError(f"train.paired_baseline = {t.get('paired_baseline')!r} must be true or false")
     algo = t.get("algo", "ppo")
     t0._check_ppo_section(cfg, algo, algo_class(algo))
     return cfg
@@ -137,7 +139,8 @@ def env_metadata_v1(venv: Any, cfg: dict[str, Any], base_name: str, base: Any) -
             "decision": "revolution", "base_law_name": base_name, "base_law": base.to_dict(),
             "scale": [float(x) for x in run_scale(cfg, base)],
             "pre_window_weight": float(env.get("pre_window_weight", PRE_WINDOW_DEFAULT)),
-            "algo": str(cfg["train"].get("algo", "ppo"))}
+            "algo": str(cfg["train"].get("algo", "ppo")),
+            "paired_baseline": bool(cfg["train"].get("paired_baseline", False))}
 
 
 def run_scale(cfg: dict[str, Any], base: Any) -> np.ndarray:
@@ -182,7 +185,7 @@ def train_one_v1(cfg: dict[str, Any], run_dir: str | Path, seed: int, *, resume:
     from rotor_env.io_utils import atomic_write_json
 
     from . import callbacks as cb
-    from .revolution import RevolutionVecEnv, steps_per_revolution
+    from .revolution import PairedRevolutionVecEnv, RevolutionVecEnv, steps_per_revolution
     from .tune_v1 import BatchScorer, task_of
 
     check_config_v1(cfg)
@@ -203,10 +206,17 @@ def train_one_v1(cfg: dict[str, Any], run_dir: str | Path, seed: int, *, resume:
         return finished
     run_dir.mkdir(parents=True, exist_ok=True)
     task = task_of(env_id)
-    inner = RotorSLESV1SB3VecEnv(t_cfg["n_envs"], preset=preset, task=task, difficulty=diff, info_keys=(),
-                                 pre_window_weight=float(env.get("pre_window_weight", PRE_WINDOW_DEFAULT)))
+    paired = bool(t_cfg.get("paired_baseline", False))
+    inner = RotorSLESV1SB3VecEnv(t_cfg["n_envs"] * (2 if paired else 1), preset=preset, task=task, difficulty=diff,
+                                 info_keys=(), pre_window_weight=float(env.get("pre_window_weight",
+                                                                               PRE_WINDOW_DEFAULT)))
     inner.seed(seed)
-    venv = VecMonitor(RevolutionVecEnv(inner, base, scorer.ctx, scale))
+    if paired:                             # the reward: the improvement over the base law on the same episode
+        train_conds = load_split(preset, task, diff, SPLITS[0])
+        wrapped: Any = PairedRevolutionVecEnv(inner, base, scorer.ctx, scale, train_conds, seed=seed)
+    else:
+        wrapped = RevolutionVecEnv(inner, base, scorer.ctx, scale)
+    venv = VecMonitor(wrapped)
     meta = env_metadata_v1(inner, cfg, base_name, base)
     if resume:
         t0._remove_partial_writes(run_dir)
