@@ -172,3 +172,27 @@ def test_sac_and_recurrent_agents_start_at_the_base_law_and_reproduce(tmp_path, 
     sc = BatchScorer("RotorSLES-v1", load_split("mi8_v1", "level", "medium", "validation")[:2], seed=10_000)
     final = v1_policy_factory(f"ppo:{d / 'final' / 'model.zip'}", "mi8_v1", "level", "medium")(sc.ctx)
     assert sc.scores(final).mean() == pytest.approx(last, abs=1e-9)        # the final model is the last evaluated
+
+
+def test_paired_env_rewards_the_improvement_over_the_base_law_on_the_same_episode(ctx):
+    from agents.revolution import PairedRevolutionVecEnv
+
+    train = load_split("mi8_v1", "level", "medium", "train")
+    law = ScheduledSectorLaw.from_sector(348.0, 517.0, 30.0, 0.9, FEATS, "best_sector").bind(ctx)
+    inner = RotorSLESV1SB3VecEnv(4, info_keys=())
+    w = PairedRevolutionVecEnv(inner, law, ctx, 0.5, train, seed=0)
+    assert w.num_envs == 2 and w.reset().shape == (2, inner.observation_space.shape[0])
+    c = inner.get_attr("flight_condition")
+    assert c[0] == c[2] and c[1] == c[3] and c[0] != c[1]          # each agent and its twin share a condition
+    a = np.array([[0.0, 0.0, 0.0, 0.0], [0.4, -0.3, 0.2, -0.5]])
+    r = []
+    for _ in range(24):
+        w.step_async(a)
+        _, rew, done, info = w.step_wait()
+        r.append(rew)
+    r = np.array(r)
+    assert np.all(r[:, 0] == 0.0)                                     # zero offsets: exactly the twin's rewards
+    assert np.abs(r[:, 1]).max() > 1e-4 and done.all() and "terminal_observation" in info[1]
+    assert inner.get_attr("flight_condition")[0] == inner.get_attr("flight_condition")[2]   # re-paired after the end
+    with pytest.raises(ValueError, match="even number"):
+        PairedRevolutionVecEnv(RotorSLESV1SB3VecEnv(3, info_keys=()), law, ctx, 0.5, train)
