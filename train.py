@@ -62,9 +62,6 @@ def main(argv: list[str] | None = None) -> int:
         print(f"train.py: error: --resume: there is no run folder {str(out)!r} to resume (drop --resume to start "
               "a new run there)", file=sys.stderr)
         return 2
-    if args.sweep and v1:
-        print("train.py: error: --sweep runs on RotorSLES-v0 configs only so far", file=sys.stderr)
-        return 2
     if args.sweep:
         from agents.sweep import run_sweep
 

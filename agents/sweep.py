@@ -3,8 +3,10 @@
 The sweep file is TOML: a ``[grid]`` table of ``"section.key" = [values…]`` (every combination is a trial,
 Ray Tune's grid search) and an optional ``[set]`` table of fixed ``"section.key" = value`` overrides. A
 trial trains one seed (``train.seed`` in the grid, default the config's first seed) with
-agents.training.train_one. Locally by default (``ray.init()`` on this machine); on a cluster with
-``--ray-address``.
+agents.training.train_one, or agents.training_v1.train_one_v1 for a RotorSLES-v1 config (agents/configs/
+ppo_v1.toml: each trial's ``best_mean_reward`` is then its best mean window score on the validation split, the
+sweep's selection metric; the test split is never flown). Locally by default (``ray.init()`` on this machine); on
+a cluster with ``--ray-address``.
 """
 
 from __future__ import annotations
@@ -14,7 +16,16 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
-from .training import load_config, train_one
+from .training import check_config, read_config, train_one
+from .training_v1 import check_config_v1, is_v1_config, train_one_v1
+
+
+def load_any_config(path: str | Path | None, overrides: list[str]) -> tuple[dict[str, Any], Any]:
+    """(checked config, its one-seed training function): v0's or v1's by the config's [env].env_id."""
+    cfg = read_config(path, overrides)
+    if is_v1_config(cfg):
+        return check_config_v1(cfg), train_one_v1
+    return check_config(cfg), train_one
 
 
 def _toml_value(v: Any) -> str:
@@ -54,21 +65,22 @@ def run_sweep(sweep_file: str | Path, *, config_path: str | Path | None, overrid
 
     points, fixed = read_sweep(sweep_file)
     base = list(overrides) + fixed
-    load_config(config_path, base)                       # fail early on a bad config
+    load_any_config(config_path, base)                   # fail early on a bad config
     out_dir = Path(out_dir).resolve()
     config_path = str(Path(config_path).resolve()) if config_path else None
 
     def trial(point: dict[str, Any]) -> dict[str, Any]:
         p = dict(point["point"])
         seed = int(p.pop("train.seed", -1))
-        cfg = load_config(config_path, base + [f"{k}={_toml_value(v)}" for k, v in p.items()])
+        cfg, train_fn = load_any_config(config_path, base + [f"{k}={_toml_value(v)}" for k, v in p.items()])
         if seed < 0:
             seed = int(cfg["train"]["seeds"][0])
         name = "_".join(f"{k.split('.')[-1]}-{v}" for k, v in sorted(point["point"].items())) or "base"
-        summary = train_one(cfg, out_dir / name, seed, progress_bar=False)
+        run_dir = out_dir / name / f"seed_{seed}" if train_fn is train_one_v1 else out_dir / name
+        summary = train_fn(cfg, run_dir, seed, progress_bar=False)
         best = summary["best_mean_reward"]          # None (strict JSON) until an evaluation ran: worst for Tune
         return {"best_mean_reward": float("-inf") if best is None else best, "seed": seed,
-                "run_dir": str(out_dir / name)}
+                "run_dir": str(run_dir)}
 
     ray.init(address=ray_address, include_dashboard=False, ignore_reinit_error=True, log_to_driver=False,
              **({} if ray_address else {"num_cpus": None}))

@@ -196,3 +196,14 @@ def test_paired_env_rewards_the_improvement_over_the_base_law_on_the_same_episod
     assert inner.get_attr("flight_condition")[0] == inner.get_attr("flight_condition")[2]   # re-paired after the end
     with pytest.raises(ValueError, match="even number"):
         PairedRevolutionVecEnv(RotorSLESV1SB3VecEnv(3, info_keys=()), law, ctx, 0.5, train)
+
+
+def test_v1_sweep_file_reads_and_every_point_is_a_valid_config():
+    from agents.sweep import _toml_value, load_any_config, read_sweep
+    from agents.training_v1 import DEFAULT_CONFIG_V1, train_one_v1
+
+    points, fixed = read_sweep(ROOT / "agents" / "configs" / "sweep_v1.toml")
+    assert len(points) == 18
+    for p in points:
+        cfg, fn = load_any_config(DEFAULT_CONFIG_V1, fixed + [f"{k}={_toml_value(v)}" for k, v in p.items()])
+        assert fn is train_one_v1 and cfg["train"]["paired_baseline"] is True
