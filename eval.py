@@ -19,7 +19,10 @@ the env's fixed window (the last 12 of 24 revolutions): ``reward_mean`` / ``rewa
 figures, ``transient_cost_mean`` the first 12 revolutions'; rows per policy and condition, and per policy over all
 conditions (``"condition": "all"``, with the paired difference against the sector law). A condition fixes the
 episode but for the sensor noise, which the seed draws: a fixed law (which reads only the azimuth) flies the same
-episode for every seed, so its intervals come from the conditions. The test split is for reporting only.
+episode for every seed, so its intervals come from the conditions. The test split is for reporting only. On v1,
+NAME also takes the laws tuned on the task's train split (``best_sector``, ``scheduled``, ``fourier``: their files
+in agents/policies/<preset>/v1 for the task and ``--difficulty``), ``random``, ``ppo`` (the shipped v1 agent of the
+task and difficulty, agents.ship_v1) and ``ppo:PATH`` (a v1 run folder: its best checkpoint; docs/agents_v1.md).
 
     python eval.py --env-id RotorSLES-v1 --split test --episodes 8 --policies hinged sector --json r.json
 """
