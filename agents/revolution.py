@@ -52,8 +52,9 @@ def default_scale(base: Policy) -> np.ndarray:
     """Logit units per unit action for each of the base law's offsets (train.action_scale = "auto"). A sector
     law's logits are very unequally sensitive at a tuned point (the mi8 level law: 11.6° of start edge but 87° of
     width per logit unit), so one logit scale for all made a 0.22-unit exploration cost 1.5 per step in the window
-    against 0.23 at zero offsets; here a unit action moves each number by SECTOR_UNIT_ACTION at the law's mean
-    condition (its intercepts), through the logistic's slope there."""
+    against 0.23 at zero offsets; here a unit action moves each number by SECTOR_UNIT_ACTION to first order at the
+    law's mean condition (the logistic's slope at its intercepts): a number near its bound moves less toward it and
+    more away (the mi8 level law's level sits at 0.98 of C_max: +1 unit moves it by 0.02, −1 by about 0.75)."""
     from .schedules import SECTOR_BOUNDS, FourierLaw, ScheduledSectorLaw, sigmoid
 
     if isinstance(base, FourierLaw):
@@ -138,7 +139,10 @@ class PairedRevolutionVecEnv(RevolutionVecEnv):
     (the window score ranges over −0.1 … −1 per step across conditions, the offsets move it by about 0.01), which
     otherwise swamps the advantage. The wrapper draws the conditions itself (uniformly from ``conditions``, with
     its own generator seeded by ``seed``) so that a pair always shares one. A pair's episode ends when either
-    rotor's does; the agent's is then truncated (``TimeLimit.truncated``) if only the twin's ended."""
+    rotor's does. The reward is action-independent as far as neither rotor diverges: an agent's divergence keeps
+    the env's penalty (R_MIN for each unflown step) less the twin's reward up to that step; a twin's divergence
+    (the base law's, rare) ends the pair at the step before it, the agent's episode truncated
+    (``TimeLimit.truncated``), so the twin's penalty never becomes the agent's windfall."""
 
     def __init__(self, venv: Any, base: Policy, ctx: PolicyContext, scale: Any, conditions: Sequence[Mapping],
                  seed: int = 0) -> None:
@@ -174,18 +178,30 @@ class PairedRevolutionVecEnv(RevolutionVecEnv):
         total = np.zeros(2 * n)
         ended = np.zeros(2 * n, bool)
         infos: list[dict] = [{} for _ in range(n)]
+        twin_died = np.zeros(n, bool)
         for _ in range(self.steps):
             obs, r, done, inf = self.venv.step(self.base.act(obs, dz).astype(np.float32))
-            total += np.where(ended, 0.0, r)
+            live = ~(ended[:n] | ended[n:])                    # the pair still flying together
+            # a twin that terminates (diverges) here, its agent still flying: neither rotor's reward of this step
+            tw = done[n:] & ~np.array([bool(inf[n + i].get("TimeLimit.truncated", False)) for i in range(n)])
+            tw &= live & ~done[:n]
+            keep = np.concatenate([live & ~tw, live & ~tw])
+            total += np.where(keep, r, 0.0)
+            twin_died |= tw
             for i in np.flatnonzero(done & ~ended):
                 ended[i] = True
                 if i < n:
                     infos[i] = dict(inf[i])
+            # a pair whose agent or twin ended: the other rotor's later steps are not scored
+            gone = ended[:n] | ended[n:]
+            ended[:n] |= gone
+            ended[n:] |= gone
         obs = np.array(obs, copy=True)
-        pair_end = ended[:n] | ended[n:]
+        pair_end = ended[:n]
         for i in np.flatnonzero(pair_end):
-            if not ended[i]:                          # the twin's episode ended first: the agent's is cut here
-                infos[i] = {"terminal_observation": obs[i].copy(), "TimeLimit.truncated": True, "twin_ended": True}
+            if "terminal_observation" not in infos[i]:     # the twin's episode ended first: the agent's is cut here
+                infos[i] = {"terminal_observation": obs[i].copy(), "TimeLimit.truncated": True, "twin_ended": True,
+                            "twin_diverged": bool(twin_died[i])}
             self._pair_reset(int(i), obs)
         self._all = obs
         return obs[:n].copy(), ((total[:n] - total[n:]) / self.steps).astype(np.float32), pair_end, infos
@@ -270,7 +286,7 @@ def saved_record(model_zip: Any) -> dict[str, Any]:
     rec = data.get("rotor_sles_env")
     if isinstance(rec, dict) and ":serialized:" in rec:         # SB3 pickles what JSON cannot hold
         from stable_baselines3.common.save_util import json_to_data
-        rec = json_to_data({"r": rec})["r"]
+        rec = json_to_data(json.dumps({"r": rec}))["r"]
     return dict(rec) if isinstance(rec, dict) else {}
 
 

@@ -57,6 +57,11 @@ def ship(runs: list[Path], name: str = "ppo", dest: Path | None = None) -> dict[
     if len(envs) != 1:
         raise ValueError(f"the runs were trained on different tasks or difficulties: {sorted(envs)}")
     env_id, difficulty, preset = envs.pop()
+    # the runs' bests are comparable only on the same validation conditions: the same number of them, and one seed
+    ev = {r["summary"]["config"]["train"]["eval_conditions"] for r in recs}
+    if len(ev) != 1:
+        raise ValueError(f"the runs validated on different numbers of conditions ({sorted(ev)}): their scores do not "
+                         "compare")
     chosen = max(recs, key=lambda r: r["best"]["mean_reward"])
     run, s = chosen["run"], chosen["summary"]
     dest = Path(dest) if dest else SHIPPED / preset / "v1" / f"{task_of(env_id)}_{difficulty}_{name}"

@@ -174,18 +174,63 @@ class WindowValidation(Validation):
         return [float(x) for x in scores], [self.scorer.h] * len(scores)
 
 
+def training_env(cfg: dict[str, Any], base: Any, ctx: Any, seed: int) -> tuple[Any, Any]:
+    """(VecMonitor-wrapped training env, the inner batched env) of a checked v1 config: n_envs agent rotors (and as
+    many twins with the paired baseline) on the task's train split (benchmarks/bench_train.py times the same)."""
+    from stable_baselines3.common.vec_env import VecMonitor
+
+    from rotor_env.envs.v1.conditions import SPLITS, load_split
+    from rotor_env.envs.vector_env import RotorSLESV1SB3VecEnv
+
+    from .revolution import PairedRevolutionVecEnv, RevolutionVecEnv
+    from .tune_v1 import task_of
+
+    t_cfg, env = cfg["train"], cfg["env"]
+    preset, diff, task = env.get("preset", "mi8_v1"), env.get("difficulty", "medium"), task_of(env["env_id"])
+    paired = bool(t_cfg.get("paired_baseline", False))
+    inner = RotorSLESV1SB3VecEnv(t_cfg["n_envs"] * (2 if paired else 1), preset=preset, task=task, difficulty=diff,
+                                 info_keys=(), pre_window_weight=float(env.get("pre_window_weight",
+                                                                               PRE_WINDOW_DEFAULT)))
+    inner.seed(seed)
+    scale = run_scale(cfg, base)
+    if paired:                             # the reward: the improvement over the base law on the same episode
+        wrapped: Any = PairedRevolutionVecEnv(inner, base, ctx, scale, load_split(preset, task, diff, SPLITS[0]),
+                                              seed=seed)
+    else:
+        wrapped = RevolutionVecEnv(inner, base, ctx, scale)
+    return VecMonitor(wrapped), inner
+
+
+def _refuse_other_record(run_dir: Path, meta: dict[str, Any]) -> None:
+    """A resume into a run trained with another env record (algorithm, base law, task, scale…) is refused, naming
+    both, before any checkpoint is loaded: loading one algorithm's zip with another's class fails, which would
+    otherwise read as a corrupt checkpoint and start the run afresh over its files."""
+    from .revolution import saved_record
+
+    for _, model_zip, _ in t0.checkpoints(run_dir):
+        try:
+            rec = saved_record(model_zip)
+        except Exception:  # noqa: BLE001 - an unreadable zip: the loader skips it, saying why
+            continue
+        if rec and rec != meta:
+            diff = sorted(k for k in set(rec) | set(meta) if rec.get(k) != meta.get(k))
+            raise ValueError(f"{run_dir}: its checkpoints were trained with another set-up (differing: {diff}; "
+                             f"e.g. algo {rec.get('algo')!r} against {meta.get('algo')!r}): resume with the run's own "
+                             "config, or train into a new folder")
+        return
+
+
 def train_one_v1(cfg: dict[str, Any], run_dir: str | Path, seed: int, *, resume: bool = False,
                  progress_bar: bool | None = None, command: str | None = None) -> dict[str, Any]:
     """Train one seed into ``run_dir`` (module docstring); returns the summary (also run_dir/summary.json)."""
     import torch
-    from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
+    from stable_baselines3.common.vec_env import VecNormalize
 
     from rotor_env.envs.v1.conditions import SPLITS, load_split
-    from rotor_env.envs.vector_env import RotorSLESV1SB3VecEnv
     from rotor_env.io_utils import atomic_write_json
 
     from . import callbacks as cb
-    from .revolution import PairedRevolutionVecEnv, RevolutionVecEnv, steps_per_revolution
+    from .revolution import steps_per_revolution
     from .tune_v1 import BatchScorer, task_of
 
     check_config_v1(cfg)
@@ -196,7 +241,8 @@ def train_one_v1(cfg: dict[str, Any], run_dir: str | Path, seed: int, *, resume:
     base_name, base = base_law_of(cfg)
     scale = run_scale(cfg, base)
     val_conds = load_split(preset, task_of(env_id), diff, SPLITS[1])[:t_cfg["eval_conditions"]]
-    scorer = BatchScorer(env_id, val_conds, difficulty=diff, seed=10_000, batch=min(len(val_conds), 50))
+    scorer = BatchScorer(env_id, val_conds, difficulty=diff, seed=10_000, batch=min(len(val_conds), 50),
+                         preset=preset)
     base.bind(scorer.ctx)
     spr = steps_per_revolution(scorer.ctx)
     total_dec = -(-t_cfg["total_timesteps"] // spr)                  # decisions, rounded up
@@ -205,21 +251,11 @@ def train_one_v1(cfg: dict[str, Any], run_dir: str | Path, seed: int, *, resume:
         print(f"{run_dir}: already finished at {finished['total_timesteps']} decisions: left as it is", flush=True)
         return finished
     run_dir.mkdir(parents=True, exist_ok=True)
-    task = task_of(env_id)
-    paired = bool(t_cfg.get("paired_baseline", False))
-    inner = RotorSLESV1SB3VecEnv(t_cfg["n_envs"] * (2 if paired else 1), preset=preset, task=task, difficulty=diff,
-                                 info_keys=(), pre_window_weight=float(env.get("pre_window_weight",
-                                                                               PRE_WINDOW_DEFAULT)))
-    inner.seed(seed)
-    if paired:                             # the reward: the improvement over the base law on the same episode
-        train_conds = load_split(preset, task, diff, SPLITS[0])
-        wrapped: Any = PairedRevolutionVecEnv(inner, base, scorer.ctx, scale, train_conds, seed=seed)
-    else:
-        wrapped = RevolutionVecEnv(inner, base, scorer.ctx, scale)
-    venv = VecMonitor(wrapped)
+    venv, inner = training_env(cfg, base, scorer.ctx, seed)
     meta = env_metadata_v1(inner, cfg, base_name, base)
     if resume:
         t0._remove_partial_writes(run_dir)
+        _refuse_other_record(run_dir, meta)
     algo = str(t_cfg.get("algo", "ppo"))
     cls = algo_class(algo)
     ckpt = t0._load_newest_intact(run_dir, venv, meta, cls) if resume else None
@@ -227,17 +263,24 @@ def train_one_v1(cfg: dict[str, Any], run_dir: str | Path, seed: int, *, resume:
         print(f"{run_dir}: no checkpoint that loads: starting this seed fresh", flush=True)
     if ckpt is not None:
         done, venv, model = ckpt
+        if algo == "sac":
+            # the replay buffer is not checkpointed (about 200 MB): the resumed run refills it with a new warm-up
+            # before it updates again, rather than update on a few dozen samples
+            model.learning_starts = int(model.num_timesteps) + int(cfg.get("sac", {}).get("learning_starts", 100))
         history = cb.EvalHistory.read(run_dir / "eval" / "evaluations.npz", up_to_step=done)
         cb.restore_best(run_dir, history)
     else:
         done, history = 0, cb.EvalHistory()
-        venv = VecNormalize(venv, norm_obs=True, norm_reward=True, clip_obs=10.0, gamma=cfg["ppo"].get("gamma", 0.99))
+        venv = VecNormalize(venv, norm_obs=True, norm_reward=True, clip_obs=10.0,
+                            gamma=float(cfg.get(algo, {}).get("gamma", 0.99)))      # the return the algorithm sees
         pk = dict(cfg.get("policy_kwargs", {}))
         model = cls("MlpLstmPolicy" if algo == "recurrent_ppo" else "MlpPolicy", venv, seed=seed, device="cpu",
                     verbose=0, policy_kwargs=pk, tensorboard_log=str(run_dir / "tb"), **cfg.get(algo, {}))
         # the residual starts at zero: the deterministic agent is the base law exactly at step 0 (its validation
-        # entry), and exploration (log_std_init, SAC's entropy) spreads around it
+        # entry), and exploration spreads around it (PPO's gSDE, log_std_init; SAC's gSDE at warm-up too)
         head = model.actor.mu if algo == "sac" else model.policy.action_net
+        if isinstance(head, torch.nn.Sequential):     # SAC with gSDE: Linear then Hardtanh (which keeps 0 at 0)
+            head = head[0]
         with torch.no_grad():
             head.weight.zero_()
             head.bias.zero_()

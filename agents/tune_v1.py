@@ -74,7 +74,8 @@ def v1_policy_factory(name: str, preset: str, task: str, difficulty: str, *,
         return lambda ctx: law.bind(ctx)
     if name == "random":
         return lambda ctx: RandomLaw().bind(ctx)
-    if name == "ppo" or name.startswith("ppo:"):
+    shipped_dir = SHIPPED / preset / "v1" / f"{task}_{difficulty}_{name}"
+    if name == "ppo" or name.startswith("ppo:") or (shipped_dir / "model.zip").is_file():
         agent = _v1_agent(name, preset, task, difficulty)
         if agent is not None:
             return lambda ctx: agent.bind(ctx)
@@ -89,7 +90,7 @@ def _v1_agent(name: str, preset: str, task: str, difficulty: str) -> Policy | No
     from .reporting import vecnormalize_beside
     from .revolution import policy_from_run, saved_record
 
-    path = SHIPPED / preset / "v1" / f"{task}_{difficulty}_ppo" if name == "ppo" else Path(name[4:])
+    path = Path(name[4:]) if name.startswith("ppo:") else SHIPPED / preset / "v1" / f"{task}_{difficulty}_{name}"
     if path.is_dir():
         cands = [path / "model.zip", path / "best" / "best_model.zip", path / "final" / "model.zip"]
         model = next((c for c in cands if c.is_file()), None)
@@ -98,10 +99,15 @@ def _v1_agent(name: str, preset: str, task: str, difficulty: str) -> Policy | No
     if model is None:
         raise ValueError(f"policy {name!r}: no model at {str(path)!r} (expected model.zip, best/best_model.zip or "
                          "final/model.zip); train one with `python train.py --config agents/configs/ppo_v1.toml`")
-    if saved_record(model).get("decision") != "revolution":
-        if name == "ppo":
-            raise ValueError(f"policy 'ppo': {model} is not a revolution-level RotorSLES-v1 agent")
+    rec = saved_record(model)
+    if rec.get("decision") != "revolution":
+        if not name.startswith("ppo:"):
+            raise ValueError(f"policy {name!r}: {model} is not a revolution-level RotorSLES-v1 agent")
         return None
+    if task_of(rec["env_id"]) != task:
+        # another task's agent: its observation entries may line up (turbulence and manoeuvres both add four
+        # sensors) but mean other things; a difficulty other than the training one is allowed (generalisation)
+        raise ValueError(f"policy {name!r} was trained on {rec['env_id']}, not on the {task!r} task")
     vn = vecnormalize_beside(model)
     if vn is None:
         raise ValueError(f"policy {name!r}: no VecNormalize statistics beside {model} (vecnormalize.pkl)")
@@ -117,16 +123,16 @@ class BatchScorer:
     ``env_id`` (agents.evaluate_v1.run_episode_v1's score: the same physics rotor by rotor, the same window)."""
 
     def __init__(self, env_id: str, conditions: Sequence[dict], *, difficulty: str = "medium", seed: int = 0,
-                 batch: int = 32) -> None:
+                 batch: int = 32, preset: str = "mi8_v1") -> None:
         import gymnasium as gym
 
         self.conditions = [dict(c) for c in conditions]
         self.seed = int(seed)
         self.batch = max(1, min(int(batch), len(self.conditions)))
         full_id = env_id if ":" in env_id else f"rotor_env:{env_id}"
-        self.venv = gym.make_vec(full_id, num_envs=self.batch, difficulty=difficulty)
+        self.venv = gym.make_vec(full_id, num_envs=self.batch, difficulty=difficulty, preset=preset)
         u = self.venv.unwrapped if hasattr(self.venv, "unwrapped") else self.venv
-        one = gym.make(full_id, difficulty=difficulty)
+        one = gym.make(full_id, difficulty=difficulty, preset=preset)
         self.ctx = PolicyContext.from_env(one)        # the env's public description, from one env of the id
         one.close()
         self.h, self.w0, self.r_min = int(u.episode_steps), int(u.window_start_step), float(u.reward_min)
@@ -297,7 +303,8 @@ def main(argv: list[str] | None = None) -> int:
 
     task = task_of(args.env_id)
     conds = load_split(args.preset, task, args.difficulty, "train")[:args.conditions]
-    scorer = BatchScorer(args.env_id, conds, difficulty=args.difficulty, seed=args.seed, batch=args.batch)
+    scorer = BatchScorer(args.env_id, conds, difficulty=args.difficulty, seed=args.seed, batch=args.batch,
+                         preset=args.preset)
     start, started_from = None, "the paper's law" if args.law != "fourier" else "retreating-half lock"
     if args.start_from is not None:
         start = load_law(args.preset, task, args.start_from, args.law)      # refused here if it is not shipped

@@ -77,22 +77,19 @@ def _revolution(a: argparse.Namespace) -> int:
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import VecNormalize
 
-    from agents.revolution import RevolutionVecEnv
     from agents.training import read_config
-    from agents.training_v1 import DEFAULT_CONFIG_V1, base_law_of, check_config_v1, run_scale
+    from agents.training_v1 import DEFAULT_CONFIG_V1, base_law_of, check_config_v1, training_env
     from agents.tune_v1 import BatchScorer
     from rotor_env.envs.v1.conditions import load_split
-    from rotor_env.envs.vector_env import RotorSLESV1SB3VecEnv
 
     torch.set_num_threads(a.torch_threads)
     cfg = check_config_v1(read_config(DEFAULT_CONFIG_V1))
     n = int(cfg["train"]["n_envs"])
     name, base = base_law_of(cfg)
     ctx = BatchScorer("RotorSLES-v1", load_split("mi8_v1", "level", "medium", "train")[:1]).ctx
-    inner = RotorSLESV1SB3VecEnv(n, info_keys=())
-    venv = VecNormalize(RevolutionVecEnv(inner, base.bind(ctx), ctx, run_scale(cfg, base)),
-                        gamma=cfg["ppo"]["gamma"])
-    venv.seed(0)
+    # train.py's env (agents.training_v1.training_env: the paired twins included, so 2n rotors fly) and PPO; the
+    # validation passes, a few per cent of a run, are not timed
+    venv = VecNormalize(training_env(cfg, base.bind(ctx), ctx, 0)[0], gamma=cfg["ppo"]["gamma"])
     model = PPO("MlpPolicy", venv, seed=0, device="cpu", verbose=0, policy_kwargs=dict(cfg["policy_kwargs"]),
                 **cfg["ppo"])
     per_update = n * int(cfg["ppo"]["n_steps"])                    # decisions
@@ -100,9 +97,10 @@ def _revolution(a: argparse.Namespace) -> int:
     decisions = max(per_update, -(-a.timesteps // 36 // per_update) * per_update)
     t0 = time.perf_counter()
     model.learn(decisions, reset_num_timesteps=False)
-    sps = decisions * 36 / (time.perf_counter() - t0)
+    sps = decisions * 36 / (time.perf_counter() - t0)        # the agents' env steps (the twins' not counted)
     out = {"train_steps_per_s": round(sps, 1), "n_envs": n, "env_id": "RotorSLES-v1",
            "config": {"algo": "PPO", "policy": "MlpPolicy", "decision": "revolution", "base_law": name,
+                      "paired_baseline": bool(cfg["train"]["paired_baseline"]),
                       **{k: cfg["ppo"][k] for k in ("n_steps", "batch_size", "n_epochs", "gamma")},
                       "vecnormalize": True, "torch_threads": a.torch_threads,
                       "numba_threads": numba.get_num_threads(), "timesteps": decisions * 36}}

@@ -126,7 +126,7 @@ def test_tiny_run_starts_at_the_base_law_resumes_and_reproduces(tmp_path):
     pol = policy_from_run(str(d / "best" / "best_model.zip"), str(d / "best" / "vecnormalize.pkl"))
     sc = BatchScorer("RotorSLES-v1", load_split("mi8_v1", "level", "medium", "validation")[:2], seed=10_000)
     assert sc.scores(pol.bind(sc.ctx)).mean() == pytest.approx(best["mean_reward"], abs=1e-9)
-    # eval.py's name for it: ppo:RUN_FOLDER (its best model); a v1 agent refuses another task's observation layout
+    # eval.py's name for it: ppo:RUN_FOLDER (its best model); an agent of another task is refused
     from agents.tune_v1 import v1_policy_factory
     by_name = v1_policy_factory(f"ppo:{d}", "mi8_v1", "level", "medium")(sc.ctx)
     assert sc.scores(by_name).mean() == pytest.approx(best["mean_reward"], abs=1e-9)
@@ -138,7 +138,7 @@ def test_tiny_run_starts_at_the_base_law_resumes_and_reproduces(tmp_path):
     shipped = v1_policy_factory(f"ppo:{tmp_path / 'shipped'}", "mi8_v1", "level", "medium")(sc.ctx)
     assert sc.scores(shipped).mean() == pytest.approx(best["mean_reward"], abs=1e-9)
     turb = BatchScorer("RotorSLESTurbulence-v1", load_split("mi8_v1", "turbulence", "medium", "train")[:1])
-    with pytest.raises(ValueError, match="observation entries"):
+    with pytest.raises(ValueError, match="was trained on RotorSLES-v1, not on the .turbulence. task"):
         v1_policy_factory(f"ppo:{d}", "mi8_v1", "turbulence", "medium")(turb.ctx)
     # more steps: the run resumes from its newest checkpoint and extends the history
     res = subprocess.run([*run, "--total-timesteps", "5184", "--resume"], capture_output=True, text=True, cwd=ROOT,
@@ -207,3 +207,81 @@ def test_v1_sweep_file_reads_and_every_point_is_a_valid_config():
     for p in points:
         cfg, fn = load_any_config(DEFAULT_CONFIG_V1, fixed + [f"{k}={_toml_value(v)}" for k, v in p.items()])
         assert fn is train_one_v1 and cfg["train"]["paired_baseline"] is True
+
+
+class _Scripted:
+    """A stand-in for the batched env: rotor j's reward is rewards[j] each step, done where ``ends`` says
+    (step -> {rotor: truncated?}); observations are zeros (the base law below ignores them)."""
+
+    def __init__(self, rewards, ends, obs_dim):
+        from gymnasium import spaces
+        self.num_envs = len(rewards)
+        self.rewards, self.ends, self.t = np.asarray(rewards, float), ends, 0
+        self.observation_space = spaces.Box(-np.inf, np.inf, (obs_dim,), np.float32)
+        self.action_space = spaces.Box(-1, 1, (5,), np.float32)
+        self.resets = []
+        self.render_mode = None
+
+    def reset(self):
+        return np.zeros((self.num_envs, self.observation_space.shape[0]), np.float32)
+
+    def step(self, actions):
+        self.t += 1
+        done = np.zeros(self.num_envs, bool)
+        infos = [{} for _ in range(self.num_envs)]
+        r = self.rewards.copy()
+        for j, trunc in self.ends.get(self.t, {}).items():
+            done[j] = True
+            infos[j] = {"terminal_observation": np.zeros(self.observation_space.shape[0]), "TimeLimit.truncated": trunc}
+            if not trunc:
+                r[j] = -20.0 * 100                          # the env's penalty for the unflown steps
+        return self.reset(), r, done, infos
+
+    def env_method(self, name, *args, indices=None, **kw):
+        self.resets.append((indices[0], kw.get("seed"), kw["options"]["condition"]["speed_kmh"]))
+        return [(np.zeros(self.observation_space.shape[0]), {})]
+
+    def close(self):
+        pass
+
+
+class _Zero:
+    name, n_offsets = "zero", 4
+
+    def act(self, obs, dz=None):
+        return np.zeros((len(obs), 5), np.float32)
+
+
+def test_paired_accounting_when_a_rotor_diverges(ctx):
+    from agents.revolution import PairedRevolutionVecEnv
+
+    # rotors 0, 1 agents (rewards -1, -2), 2, 3 their twins (-1.5, -1.0). At step 10 agent 0 diverges; at step 20
+    # twin 3 (agent 1's) diverges. Over the 36-step decision: pair 0 keeps 10 steps with the agent's penalty, pair 1
+    # keeps 19 steps and neither rotor's step 20
+    env = _Scripted([-1.0, -2.0, -1.5, -1.0], {10: {0: False}, 20: {3: False}}, 126)
+    w = PairedRevolutionVecEnv(env, _Zero(), ctx, 0.1, [{"speed_kmh": 300.0}, {"speed_kmh": 310.0}], seed=0)
+    w.reset()
+    w.step_async(np.zeros((2, 4)))
+    _, rew, done, info = w.step_wait()
+    want0 = (9 * (-1.0 - -1.5) + (-2000.0 - -1.5)) / 36
+    want1 = 19 * (-2.0 - -1.0) / 36
+    np.testing.assert_allclose(rew, [want0, want1], rtol=1e-6)
+    assert done.all() and not info[0].get("TimeLimit.truncated") and info[1]["TimeLimit.truncated"]
+    assert info[1]["twin_diverged"] and "terminal_observation" in info[1]
+    # both pairs re-reset on one shared condition and seed each (2 pairs x 2 rotors, after the 4 at reset)
+    later = env.resets[4:]
+    assert sorted(j for j, _, _ in later) == [0, 1, 2, 3]
+    by = {j: (s, v) for j, s, v in later}
+    assert by[0] == by[2] and by[1] == by[3]
+
+
+def test_resume_with_another_algorithm_is_refused_and_leaves_the_run(tmp_path):
+    out = tmp_path / "run"
+    run = [sys.executable, str(ROOT / "train.py"), "--out", str(out), *TINY]
+    res = subprocess.run([*run, "--total-timesteps", "3456"], capture_output=True, text=True, cwd=ROOT, timeout=600)
+    assert res.returncode == 0, res.stderr[-2000:]
+    before = (out / "seed_0" / "eval" / "evaluations.npz").read_bytes()
+    res = subprocess.run([*run, "--total-timesteps", "5184", "--resume", "--set", 'train.algo="sac"'],
+                         capture_output=True, text=True, cwd=ROOT, timeout=600)
+    assert res.returncode == 2 and "another set-up" in res.stderr and "'algo'" in res.stderr, res.stderr[-800:]
+    assert (out / "seed_0" / "eval" / "evaluations.npz").read_bytes() == before
