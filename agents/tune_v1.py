@@ -4,6 +4,11 @@
     python -m agents.tune_v1 --law scheduled --env-id RotorSLESTurbulence-v1 --budget 200
     python -m agents.tune_v1 --law fourier --env-id RotorSLESManoeuvre-v1 --budget 200
 
+Easy and hard were tuned from the medium results (``--start-from medium``: the medium law's gains re-expressed on the
+split's own feature centre and scale, Features.rebase) on 32 train conditions: sector 40, scheduled 30 (from that
+difficulty's sector law) and fourier 50 evaluations, 1.1–1.7 M env steps a law on top of the 4.5–8.1 M of the medium
+search each starts from (each file states its budget and command).
+
 Laws (agents.schedules): ``sector`` the best single sector law (the scheduled law's shape with every gain 0: its
 four numbers searched), ``scheduled`` the gain-scheduled sector law (16 numbers, started from the tuned sector law
 when its file exists, else from the paper's law), ``fourier`` the gain-scheduled two-harmonic schedule (20 numbers,
