@@ -241,6 +241,9 @@ class _Scripted:
         self.resets.append((indices[0], kw.get("seed"), kw["options"]["condition"]["speed_kmh"]))
         return [(np.zeros(self.observation_space.shape[0]), {})]
 
+    def get_attr(self, name, indices=None):
+        return [getattr(self, name)] * self.num_envs
+
     def close(self):
         pass
 
