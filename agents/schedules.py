@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from numba import njit
 
 from rotor_env.physics.locks import sector_shape
 
@@ -83,6 +84,19 @@ class Features:
         return c
 
 
+@njit(cache=True)
+def _sector_stiffness(psi: np.ndarray, v: np.ndarray, c_max: float) -> np.ndarray:
+    """level · C_max · sector_shape(ψ, start, start + width, ramp) per row of ``v`` (start, width, ramp in degrees,
+    level): the scalar law in one compiled loop (a Python loop over 64 rotors x 5 blades cost about a quarter of a
+    training step), the same arithmetic in the same order, so bit-identical to it (tests/agents/test_schedules.py)."""
+    out = np.empty(psi.size)
+    d2r = math.pi / 180.0                      # math.radians' factor: x · (π / 180)
+    for i in range(psi.size):
+        s, w, r, lev = v[i, 0], v[i, 1], v[i, 2], v[i, 3]
+        out[i] = lev * c_max * sector_shape(psi[i], s * d2r, (s + w) * d2r, r * d2r)
+    return out
+
+
 def _azimuths(ctx: PolicyContext, obs: np.ndarray) -> np.ndarray:
     # the azimuth at the middle of the coming control interval (as agents.laws.SectorLaw)
     return ctx.blade_azimuths(obs) + 0.5 * math.radians(ctx.control_interval_deg)
@@ -120,14 +134,10 @@ class ScheduledSectorLaw(Policy):
         ctx = self.ctx
         psi = _azimuths(ctx, obs)
         v = self.numbers(self.features.of(obs, ctx), dz)
-        v = np.broadcast_to(v[..., None, :], psi.shape + (4,))
-        out = np.empty(psi.shape)
-        c_max = ctx.c_max_Nm_per_rad
-        for idx in np.ndindex(psi.shape):      # a few blades x envs: cheap next to the simulator
-            s, w, r, lev = v[idx]
-            out[idx] = lev * c_max * sector_shape(float(psi[idx]), math.radians(s), math.radians(s + w),
-                                                  math.radians(r))
-        return ctx.stiffness_to_action(out)
+        v = np.broadcast_to(v[..., None, :], psi.shape + (4,)).reshape(-1, 4)
+        out = _sector_stiffness(np.ascontiguousarray(psi, dtype=np.float64).ravel(), np.ascontiguousarray(v),
+                                float(ctx.c_max_Nm_per_rad))
+        return ctx.stiffness_to_action(out.reshape(psi.shape))
 
     def to_dict(self) -> dict[str, Any]:
         return {"kind": "scheduled", "coef": self.coef.tolist(), "features": {"centre": list(self.features.centre),

@@ -134,3 +134,17 @@ def test_rebased_coefficients_are_the_same_law_of_the_raw_condition(env, obs_bat
         assert not np.allclose(a.rebase(coef, b), coef)               # the map did move the numbers
         np.testing.assert_allclose(law_b.act(obs_batch), law_a.act(obs_batch), rtol=0, atol=1e-9)
         np.testing.assert_allclose(b.rebase(a.rebase(coef, b), a), coef, rtol=0, atol=1e-12)
+
+
+def test_compiled_sector_stiffness_is_the_scalar_law_bit_for_bit():
+    # agents.schedules._sector_stiffness replaces a Python loop over rotors x blades: the same arithmetic in the same
+    # order, so every shipped score (tuned laws, baselines) stays what it was
+    from agents.schedules import _sector_stiffness
+    from rotor_env.physics.locks import sector_shape
+    rng = np.random.default_rng(5)
+    psi = rng.uniform(0.0, 2 * math.pi, 4000)
+    v = np.c_[rng.uniform(0, 360, 4000), rng.uniform(10, 360, 4000), rng.uniform(0, 90, 4000), rng.uniform(0, 1, 4000)]
+    v[::7, 2] = 0.0                                                   # step edges too
+    want = [lev * 1e6 * sector_shape(float(p), math.radians(s), math.radians(s + w), math.radians(r))
+            for p, (s, w, r, lev) in zip(psi, v, strict=True)]
+    np.testing.assert_array_equal(_sector_stiffness(psi, v, 1e6), want)
