@@ -244,6 +244,16 @@ def tune(scorer: BatchScorer, law: str, *, budget: int, sigma0: float = 0.5, see
         start = type(start)(start.features.rebase(start.coef, feats), feats, start.name)
     x0, make = _builders(law, feats, start)
     f0 = float(scorer.scores(make(x0).bind(scorer.ctx)).mean())
+    starts = {"given" if start is not None else "default": f0}
+    if law == "sector":
+        # a sector search also considers the advancing-half lock as its start: from a law at level 0 (the medium
+        # turbulence and manoeuvre laws) 40 evaluations did not leave the hinged rotor, which the advancing law
+        # beat in easy manoeuvres
+        adv = ScheduledSectorLaw.from_sector(0.0, 180.0, 30.0, 0.9, feats).coef[:, 0]
+        f_adv = float(scorer.scores(make(adv).bind(scorer.ctx)).mean())
+        starts["advancing-half lock"] = f_adv
+        if f_adv > f0:
+            x0, f0 = adv, f_adv
     # per-coordinate step sizes (× sigma0): a gain-scheduled law's intercepts start at a tuned optimum, where a
     # half-unit logit step already costs more than a gain can win back (a first 16-D run with one sigma of 0.5 found
     # nothing better than its start in 73 evaluations); its feature gains explore wider
@@ -258,7 +268,7 @@ def tune(scorer: BatchScorer, law: str, *, budget: int, sigma0: float = 0.5, see
     es = cma.CMAEvolutionStrategy(x0, sigma0, {"seed": seed + 1, "maxfevals": budget, "verbose": -9,
                                                "popsize": max(6, 4 + int(3 * math.log(len(x0)))),
                                                "CMA_stds": stds})
-    best_x, best_f, hist, n = x0, f0, [], 1
+    best_x, best_f, hist, n = x0, f0, [], len(starts)
     while not es.stop() and n < budget:
         xs = es.ask()
         fs = [float(scorer.scores(make(np.asarray(x)).bind(scorer.ctx)).mean()) for x in xs]
@@ -271,7 +281,8 @@ def tune(scorer: BatchScorer, law: str, *, budget: int, sigma0: float = 0.5, see
         if progress:
             progress(f"{law}: {n}/{budget} evaluations, best {best_f:.4f} (start {f0:.4f})")
     pol = make(best_x)
-    return {"law": pol.to_dict(), "objective_start": f0, "objective": best_f, "evaluations": n, "history": hist}
+    return {"law": pol.to_dict(), "objective_start": f0, "objective": best_f, "evaluations": n, "history": hist,
+            "start_candidates": starts}
 
 
 def load_law(preset: str, task: str, difficulty: str, law: str) -> Policy:
@@ -319,6 +330,8 @@ def main(argv: list[str] | None = None) -> int:
     t0 = time.perf_counter()
     res = tune(scorer, args.law, budget=args.budget, seed=args.seed, start=start,
                progress=lambda m: print(f"[tune] {m}", file=sys.stderr, flush=True))
+    if res["start_candidates"].get("advancing-half lock", -math.inf) >= res["objective_start"]:
+        started_from = "the advancing-half lock (the better start on the train conditions)"
     res.update({"env_id": args.env_id, "task": task, "difficulty": args.difficulty, "preset": args.preset,
                 "split": "train", "conditions": len(conds), "seed": args.seed, "env_steps": scorer.steps,
                 "wall_s": round(time.perf_counter() - t0, 1), "started_from": started_from,
