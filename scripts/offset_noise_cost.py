@@ -1,5 +1,6 @@
 """What offsets on the level reference law cost in the window (docs/agents_v1.md, "Exploration"): constant offsets
-of ±0.3 action units on each number, against per-revolution Gaussian noise of σ 0.22 units, on the first 16
+of ±0.3 action units on each number, against per-revolution Gaussian noise of σ 0.22 units (and the same noise on
+all four numbers with one logit scale for all, the first set-up's), on 16
 train conditions drawn by the adaptor's seed 0 (medium difficulty), through agents.revolution.RevolutionVecEnv
 with the default offset scale.
 
@@ -26,10 +27,10 @@ def main() -> int:
     inner = RotorSLESV1SB3VecEnv(16, info_keys=())
     w = RevolutionVecEnv(inner, law, ctx, default_scale(law))
 
-    def window(action) -> float:
+    def window(action, w=w, rng_seed=1) -> float:
         inner.seed(0)
         w.reset()
-        rng = np.random.default_rng(1)
+        rng = np.random.default_rng(rng_seed)
         r = []
         for _ in range(24):
             w.step_async(action(rng))
@@ -50,6 +51,9 @@ def main() -> int:
             return a
         print(f"{name:10s}: constant -0.3 {row[0]:.4f}, +0.3 {row[1]:.4f}; noise σ 0.22 a revolution "
               f"{window(noise):.4f}")
+    one = RevolutionVecEnv(inner, law, ctx, 1.0)           # one logit scale for every number (the first set-up)
+    print(f"one logit scale, noise σ 0.22 on all four numbers each revolution: "
+          f"{window(lambda g: g.normal(0.0, 0.22, (16, 4)), w=one, rng_seed=0):.4f}")
     return 0
 
 
