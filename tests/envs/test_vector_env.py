@@ -130,6 +130,49 @@ def test_adaptive_batch_step_runs_the_faster_kernel_and_bounds_its_probes():
     assert adv.mode == 1
 
 
+def test_adaptive_batch_step_is_not_moved_by_single_slow_steps(monkeypatch):
+    """A step of the fast kernel that is descheduled once in a while (here every 10th takes 30 times its usual
+    time, as a serial step under contention does: 0.3 ms usual, up to 25 ms measured) must not send the batch to
+    the slower kernel. A running mean (weight 0.3 on the newest step, the rule before) crossed the slow kernel's
+    time at every such step and then ran the slow kernel until re-probing the fast one; the median of the last
+    WINDOW steps ignores isolated outliers, so the slow kernel only gets its probes: at most 1/PROBE_BUDGET of
+    the time, plus the initial timing and one probe. The kernels' times are scripted on a simulated clock (the
+    module's ``time.perf_counter``): busy-waiting on the real one failed whenever other jobs loaded the host, which
+    adds deschedules the script did not ask for."""
+    import types
+
+    from rotor_env.envs import advance
+    from rotor_env.envs.batch import AdaptiveAdvance
+
+    clock = {"t": 0.0}
+    monkeypatch.setattr(advance, "time", types.SimpleNamespace(perf_counter=lambda: clock["t"]))
+    cost = {"a": 0.0002, "b": 0.001}
+    spent = {"a": 0.0, "b": 0.0}
+    calls = {"a": 0}
+
+    def fast(*args):
+        calls["a"] += 1
+        c = cost["a"] * (30.0 if calls["a"] % 10 == 0 else 1.0)
+        clock["t"] += c
+        spent["a"] += c
+
+    def slow(*args):
+        clock["t"] += cost["b"]
+        spent["b"] += cost["b"]
+
+    adv = AdaptiveAdvance()
+    adv._fns = (fast, slow)
+    for _ in range(600):
+        adv()
+    assert adv.mode == 0
+    assert spent["b"] <= spent["a"] / adv.PROBE_BUDGET + 3 * cost["b"]
+    assert spent["b"] > 0.0                                  # the slow kernel was timed and probed at all
+    cost["a"], cost["b"] = cost["b"], cost["a"]                 # the load changes: "b" is now the fast one
+    for _ in range(400):
+        adv()
+    assert adv.mode == 1
+
+
 def test_adaptive_batch_step_is_not_moved_by_single_slow_steps():
     """A step of the fast kernel that is descheduled once in a while (here every 10th takes 30 times its usual
     time, as a serial step under contention does: 0.3 ms usual, up to 25 ms measured) must not send the batch to
