@@ -98,23 +98,25 @@ def test_ppo_smoke_on_the_batched_env():
     assert act.shape == (4, 5)
 
 
-def test_adaptive_batch_step_runs_the_faster_kernel_and_bounds_its_probes():
+def test_adaptive_batch_step_runs_the_faster_kernel_and_bounds_its_probes(monkeypatch):
     """The default batch (parallel=None) picks the serial or the threaded kernel by their measured step times
     (the threaded one collapses when another process holds a core: docs/environment.md): with a kernel 20 times
     slower than the other it settles on the fast one, spends at most 1/PROBE_BUDGET (+ one probe) of the time
-    probing the slow one, and follows a swap of the two."""
-    import time as _time
+    probing the slow one, and follows a swap of the two. The kernels' times are scripted on a simulated clock (the
+    module's ``time.perf_counter``), so the host's load cannot add to them."""
+    import types
 
+    from rotor_env.envs import advance
     from rotor_env.envs.batch import AdaptiveAdvance
 
+    clock = {"t": 0.0}
+    monkeypatch.setattr(advance, "time", types.SimpleNamespace(perf_counter=lambda: clock["t"]))
     cost = {"a": 0.0002, "b": 0.004}
     spent = {"a": 0.0, "b": 0.0}
 
     def make(name):
         def f(*args):
-            t0 = _time.perf_counter()
-            while _time.perf_counter() - t0 < cost[name]:
-                pass
+            clock["t"] += cost[name]
             spent[name] += cost[name]
         return f
 
