@@ -7,7 +7,9 @@
 Easy and hard were tuned from the medium results (``--start-from medium``: the medium law's gains re-expressed on the
 split's own feature centre and scale, Features.rebase) on 32 train conditions: sector 40, scheduled 30 (from that
 difficulty's sector law) and fourier 50 evaluations, 1.1–1.7 M env steps a law on top of the 4.5–8.1 M of the medium
-search each starts from (each file states its budget and command).
+search each starts from (each file states its budget and command). A warm-started sector search also evaluates the
+advancing-half lock and starts from the better of the two (``start_candidates`` in the file): from a medium law at
+level 0 (turbulence, manoeuvres) 40 evaluations did not leave the hinged rotor.
 
 Laws (agents.schedules): ``sector`` the best single sector law (the scheduled law's shape with every gain 0: its
 four numbers searched), ``scheduled`` the gain-scheduled sector law (16 numbers, started from the tuned sector law
@@ -233,8 +235,11 @@ def _builders(law: str, feats: Features, start: Policy | None) -> tuple[np.ndarr
 
 
 def tune(scorer: BatchScorer, law: str, *, budget: int, sigma0: float = 0.5, seed: int = 0,
-         start: Policy | None = None, progress: Callable[[str], None] | None = None) -> dict[str, Any]:
-    """CMA-ES on the law's coefficients; returns the result document (module docstring)."""
+         start: Policy | None = None, progress: Callable[[str], None] | None = None,
+         also_start_advancing: bool = False) -> dict[str, Any]:
+    """CMA-ES on the law's coefficients; returns the result document (module docstring). ``also_start_advancing``
+    (a sector search started from another difficulty's law, ``--start-from``): the advancing-half lock is evaluated
+    too and the better of the two starts the search."""
     import cma
 
     feats = scorer.features()
@@ -245,10 +250,10 @@ def tune(scorer: BatchScorer, law: str, *, budget: int, sigma0: float = 0.5, see
     x0, make = _builders(law, feats, start)
     f0 = float(scorer.scores(make(x0).bind(scorer.ctx)).mean())
     starts = {"given" if start is not None else "default": f0}
-    if law == "sector":
-        # a sector search also considers the advancing-half lock as its start: from a law at level 0 (the medium
-        # turbulence and manoeuvre laws) 40 evaluations did not leave the hinged rotor, which the advancing law
-        # beat in easy manoeuvres
+    if law == "sector" and also_start_advancing:
+        # a warm-started sector search also considers the advancing-half lock as its start: from a law at level 0
+        # (the medium turbulence and manoeuvre laws) 40 evaluations did not leave the hinged rotor, which the
+        # advancing law beat in easy manoeuvres
         adv = ScheduledSectorLaw.from_sector(0.0, 180.0, 30.0, 0.9, feats).coef[:, 0]
         f_adv = float(scorer.scores(make(adv).bind(scorer.ctx)).mean())
         starts["advancing-half lock"] = f_adv
@@ -329,7 +334,8 @@ def main(argv: list[str] | None = None) -> int:
         start, started_from = load_law(args.preset, task, args.difficulty, "sector"), "tuned sector law"
     t0 = time.perf_counter()
     res = tune(scorer, args.law, budget=args.budget, seed=args.seed, start=start,
-               progress=lambda m: print(f"[tune] {m}", file=sys.stderr, flush=True))
+               progress=lambda m: print(f"[tune] {m}", file=sys.stderr, flush=True),
+               also_start_advancing=args.start_from is not None)
     if res["start_candidates"].get("advancing-half lock", -math.inf) >= res["objective_start"]:
         started_from = "the advancing-half lock (the better start on the train conditions)"
     res.update({"env_id": args.env_id, "task": task, "difficulty": args.difficulty, "preset": args.preset,
