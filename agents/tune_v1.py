@@ -90,10 +90,10 @@ def v1_policy_factory(name: str, preset: str, task: str, difficulty: str, *,
 
 
 def _v1_agent(name: str, preset: str, task: str, difficulty: str) -> Policy | None:
-    """A revolution-level v1 agent (agents.revolution) for ``ppo`` (the shipped
-    ``<preset>/v1/<task>_<difficulty>_ppo/model.zip``) or ``ppo:PATH`` (a model zip, or a run folder: its
-    best/best_model.zip, else final/model.zip), with the VecNormalize statistics beside it; None when ``ppo:PATH``
-    holds a v0 (per-step) model, which agents.reporting loads."""
+    """A revolution-level v1 agent (agents.revolution) for ``ppo`` or another shipped name (the shipped
+    ``<preset>/v1/<task>_<difficulty>_<name>/model.zip``, agents.ship_v1) or ``ppo:PATH`` (a model zip, or a run
+    folder: its best/best_model.zip, else final/model.zip), with the VecNormalize statistics beside it; None when
+    ``ppo:PATH`` holds a v0 (per-step) model, which agents.reporting loads."""
     from .reporting import vecnormalize_beside
     from .revolution import policy_from_run, saved_record
 
