@@ -57,7 +57,7 @@ def plot(groups: dict[str, Sequence[Path]], out: Path, title: str = "") -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from rotor_env.io_utils import atomic_write_with
+    from rotor_env.io_utils import atomic_savefig
 
     fig, ax = plt.subplots(figsize=(7, 4))
     base = None
@@ -75,7 +75,7 @@ def plot(groups: dict[str, Sequence[Path]], out: Path, title: str = "") -> Path:
     fig.tight_layout()
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    atomic_write_with(out, lambda tmp: fig.savefig(tmp, dpi=110, format="png"))
+    atomic_savefig(fig, out, dpi=110)
     plt.close(fig)
     return out
 

@@ -135,7 +135,7 @@ def v1_score_plot(records, path: Path) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from rotor_env.io_utils import atomic_write_with
+    from rotor_env.io_utils import atomic_savefig
 
     fig, ax = plt.subplots(figsize=(7, 4))
     for name in dict.fromkeys(r.policy for r in records):
@@ -145,7 +145,7 @@ def v1_score_plot(records, path: Path) -> Path:
     ax.set_ylabel("window score per step (higher is better)")
     ax.legend(fontsize=8)
     fig.tight_layout()
-    atomic_write_with(path, lambda tmp: fig.savefig(tmp, dpi=110, format="png"))
+    atomic_savefig(fig, path, dpi=110)
     plt.close(fig)
     return path
 
@@ -161,14 +161,15 @@ def v1_schedule_plot(factories, env_id: str, difficulty: str, preset: str, condi
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from rotor_env.io_utils import atomic_write_with
+    from rotor_env.io_utils import atomic_savefig
 
     from .base import PolicyContext
+    from .revolution import steps_per_revolution
 
     env = gym.make(f"rotor_env:{env_id}", preset=preset, difficulty=difficulty)
     ctx = PolicyContext.from_env(env)
     am, nb = ctx.action_map, ctx.n_blades
-    per_rev = int(round(360.0 / ctx.control_interval_deg))
+    per_rev = steps_per_revolution(ctx)
     fig, ax = plt.subplots(figsize=(7, 4))
     for (name, make), ls in zip(factories.items(), ("-", "--", "-.", ":", "-", "--"), strict=False):
         pol = make(ctx)
@@ -191,6 +192,6 @@ def v1_schedule_plot(factories, env_id: str, difficulty: str, preset: str, condi
     ax.set_xticks(np.arange(0, 361, 90))
     ax.legend(fontsize=8)
     fig.tight_layout()
-    atomic_write_with(path, lambda tmp: fig.savefig(tmp, dpi=110, format="png"))
+    atomic_savefig(fig, path, dpi=110)
     plt.close(fig)
     return path

@@ -103,7 +103,9 @@ def check_config_v1(cfg: dict[str, Any]) -> dict[str, Any]:
 
 def reference_law_name(preset: str, task: str, difficulty: str) -> str:
     """The task's reference fixed law (agents.baselines' validation choice), from its shipped baselines file."""
-    p = t0.DEFAULT_CONFIG.parents[1] / "policies" / preset / "v1" / f"baselines_{difficulty}.json"
+    from .tune_v1 import SHIPPED
+
+    p = SHIPPED / preset / "v1" / f"baselines_{difficulty}.json"
     if not p.is_file():
         raise ValueError(f"train.base_law = 'reference': no baselines file {p.name} for {preset}/{difficulty} "
                          f"(make it with `python -m agents.baselines --difficulty {difficulty}`), or name the law")
@@ -115,13 +117,13 @@ def reference_law_name(preset: str, task: str, difficulty: str) -> str:
 
 def base_law_of(cfg: dict[str, Any]) -> tuple[str, Any]:
     """(eval.py name, unbound law) of the run's base law."""
-    from .tune_v1 import POLICY_NAME, load_law, task_of
+    from .tune_v1 import LAW_OF_POLICY, load_law, task_of
 
     env, name = cfg["env"], cfg["train"].get("base_law", "reference")
     preset, diff, task = env.get("preset", "mi8_v1"), env.get("difficulty", "medium"), task_of(env["env_id"])
     if name == "reference":
         name = reference_law_name(preset, task, diff)
-    law = {v: k for k, v in POLICY_NAME.items()}.get(name)
+    law = LAW_OF_POLICY.get(name)
     if law is None:
         raise ValueError(f"the base law {name!r} is not a tuned law (best_sector, scheduled, fourier): a revolution-"
                          "level agent needs one with offsets")

@@ -49,6 +49,8 @@ SHIPPED = ROOT / "agents" / "policies"
 LAWS = ("sector", "scheduled", "fourier")
 #: the eval.py policy name of each tuned law
 POLICY_NAME = {"sector": "best_sector", "scheduled": "scheduled", "fourier": "fourier"}
+#: the tuned law of each eval.py policy name (POLICY_NAME inverted)
+LAW_OF_POLICY = {v: k for k, v in POLICY_NAME.items()}
 
 
 def task_of(env_id: str) -> str:
@@ -75,7 +77,7 @@ def v1_policy_factory(name: str, preset: str, task: str, difficulty: str, *,
     from .reporting import policy_factory
     from .schedules import RandomLaw
 
-    tuned = {v: k for k, v in POLICY_NAME.items()}
+    tuned = LAW_OF_POLICY
     if name in tuned:
         law = load_law(preset, task, difficulty, tuned[name])
         return lambda ctx: law.bind(ctx)

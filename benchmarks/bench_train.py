@@ -77,6 +77,7 @@ def _revolution(a: argparse.Namespace) -> int:
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import VecNormalize
 
+    from agents.revolution import steps_per_revolution
     from agents.training import read_config
     from agents.training_v1 import DEFAULT_CONFIG_V1, base_law_of, check_config_v1, training_env
     from agents.tune_v1 import BatchScorer
@@ -94,16 +95,17 @@ def _revolution(a: argparse.Namespace) -> int:
                 **cfg["ppo"])
     per_update = n * int(cfg["ppo"]["n_steps"])                    # decisions
     model.learn(per_update)                                       # warm-up
-    decisions = max(per_update, -(-a.timesteps // 36 // per_update) * per_update)
+    spr = steps_per_revolution(ctx)                               # env steps per decision
+    decisions = max(per_update, -(-a.timesteps // spr // per_update) * per_update)
     t0 = time.perf_counter()
     model.learn(decisions, reset_num_timesteps=False)
-    sps = decisions * 36 / (time.perf_counter() - t0)        # the agents' env steps (the twins' not counted)
+    sps = decisions * spr / (time.perf_counter() - t0)        # the agents' env steps (the twins' not counted)
     out = {"train_steps_per_s": round(sps, 1), "n_envs": n, "env_id": "RotorSLES-v1",
            "config": {"algo": "PPO", "policy": "MlpPolicy", "decision": "revolution", "base_law": name,
                       "paired_baseline": bool(cfg["train"]["paired_baseline"]),
                       **{k: cfg["ppo"][k] for k in ("n_steps", "batch_size", "n_epochs", "gamma")},
                       "vecnormalize": True, "torch_threads": a.torch_threads,
-                      "numba_threads": numba.get_num_threads(), "timesteps": decisions * 36}}
+                      "numba_threads": numba.get_num_threads(), "timesteps": decisions * spr}}
     print(json.dumps(out) if a.json else f"PPO on RotorSLES-v1, one decision a revolution: {sps:.0f} env-steps/s "
           f"end to end ({n} rotors, {per_update} decisions an update)")
     return 0
