@@ -5,7 +5,7 @@ PY := .venv/bin/python
 STAMP := .venv/.installed
 export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba_cache
 
-.PHONY: setup run test test-slow lint validation results clean
+.PHONY: setup run test test-slow lint validation results results-v0 clean
 
 setup: $(STAMP)
 
@@ -29,7 +29,10 @@ validation: $(STAMP)   # regenerate docs/validation_v0.md and docs/validation.md
 	$(PY) -m validation --fresh --model v0
 	$(PY) -m validation --fresh --model v1
 
-results: $(STAMP)      # regenerate docs/results.md from the shipped policies (about 2 minutes)
+results: $(STAMP)      # regenerate docs/results.md (v1, from the committed learned_medium.json; seconds)
+	$(PY) -m agents.results_v1
+
+results-v0: $(STAMP)   # regenerate docs/results_v0.md from the shipped v0 policies (about 2 minutes)
 	$(PY) -m agents.results
 
 lint: $(STAMP)

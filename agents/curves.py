@@ -35,7 +35,13 @@ def load_curve(run: Path) -> tuple[np.ndarray, np.ndarray, float]:
 def band(runs: Sequence[Path], n_boot: int = 2000, seed: int = 0) -> dict[str, Any]:
     """The seeds' curves on their common evaluation grid (the shortest run's): mean, 2.5 and 97.5 percentiles of
     the bootstrap mean over seeds, and the base law's score."""
-    curves = [load_curve(r) for r in runs]
+    return band_of([load_curve(r) for r in runs], n_boot, seed)
+
+
+def band_of(curves: Sequence[tuple[np.ndarray, np.ndarray, float]], n_boot: int = 2000, seed: int = 0
+            ) -> dict[str, Any]:
+    """:func:`band` of curves already read: (env steps, mean validation score per evaluation, base score) each."""
+    curves = [(np.asarray(c[0]), np.asarray(c[1], dtype=float), float(c[2])) for c in curves]
     if not curves:
         raise ValueError("no runs given")
     n = min(len(c[0]) for c in curves)
@@ -53,6 +59,12 @@ def band(runs: Sequence[Path], n_boot: int = 2000, seed: int = 0) -> dict[str, A
 
 
 def plot(groups: dict[str, Sequence[Path]], out: Path, title: str = "") -> Path:
+    """The bands of ``groups`` ({label: run folders}) in one PNG."""
+    return plot_bands({label: band(runs) for label, runs in groups.items()}, out, title)
+
+
+def plot_bands(bands: dict[str, dict[str, Any]], out: Path, title: str = "", ylabel: str = "") -> Path:
+    """Each band of ``bands`` ({label: :func:`band_of`'s result}) against env steps, with the base law's score."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -61,15 +73,14 @@ def plot(groups: dict[str, Sequence[Path]], out: Path, title: str = "") -> Path:
 
     fig, ax = plt.subplots(figsize=(7, 4))
     base = None
-    for label, runs in groups.items():
-        b = band(runs)
+    for label, b in bands.items():
         ax.plot(b["env_steps"] / 1e6, b["mean"], label=f"{label} ({b['seeds']} seeds)")
         ax.fill_between(b["env_steps"] / 1e6, b["low"], b["high"], alpha=0.25)
         base = b["base"]
     if base is not None:
         ax.axhline(base, color="k", ls="--", lw=1, label="base law (step 0)")
     ax.set_xlabel("env steps (millions)")
-    ax.set_ylabel("validation window score per step")
+    ax.set_ylabel(ylabel or "validation window score per step")
     ax.set_title(title or "learning curves on the validation split (95 % bootstrap band over seeds)")
     ax.legend(fontsize=8)
     fig.tight_layout()

@@ -11,7 +11,7 @@ numbers scaled to [0, 1] with its own box handling; the start point is the paper
 Objective (maximised): the env's mean scored reward per step, through agents.evaluate (the code every
 policy is evaluated with), over ``--episodes`` seeded episodes at each of ``--speeds-kmh``, each episode's
 first ``--warmup-revs`` revolutions flown but not scored. The training conditions use episode seeds
-``--seed`` + k (default 1000 + k), disjoint from the evaluation seeds of docs/results.md (1 + k), so the
+``--seed`` + k (default 1000 + k), disjoint from the evaluation seeds of docs/results_v0.md (1 + k), so the
 law is scored on conditions it was not tuned on. One law serves every speed (no speed schedule).
 
 Writes ``agents/policies/<preset>/optimized_sector.toml`` (``--out``): a ``[params]`` table with the keys of

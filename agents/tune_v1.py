@@ -127,6 +127,11 @@ def law_path(preset: str, task: str, difficulty: str, law: str) -> Path:
     return SHIPPED / preset / "v1" / f"{task}_{difficulty}_{law}.json"
 
 
+# per-step info figures averaged over the scored window by BatchScorer.fly (the reward's stall and root-moment
+# terms, unweighted: rotor_env.envs.v1.batch.info_arrays)
+WINDOW_MEANS = ("dynamic_stall_area_fraction", "root_moment_exceedance")
+
+
 class BatchScorer:
     """Steady-state scores of a policy on fixed conditions, flown ``batch`` at a time in one native vector env of
     ``env_id`` (agents.evaluate_v1.run_episode_v1's score: the same physics rotor by rotor, the same window)."""
@@ -155,13 +160,13 @@ class BatchScorer:
     def fly(self, policy: Policy | Sequence[Policy]) -> dict[str, np.ndarray]:
         """Every condition flown once; ``policy`` one law for all, or one per condition (the open-loop ceiling).
         Returns (n_conditions,) arrays: ``score`` (the window's mean reward per step), ``transient_cost`` (minus
-        the mean over the steps before it) and ``dynamic_stall_area_fraction`` (the window's mean; NaN for an
-        episode that diverged before the window)."""
+        the mean over the steps before it) and the window means of ``WINDOW_MEANS`` (``dynamic_stall_area_fraction``,
+        ``root_moment_exceedance``: NaN for an episode that diverged before the window)."""
         n = len(self.conditions)
         per = list(policy) if isinstance(policy, Sequence) else None
         if per is not None and len(per) != n:
             raise ValueError(f"policies: {len(per)} given for {n} conditions")
-        out = {k: np.empty(n) for k in ("score", "transient_cost", "dynamic_stall_area_fraction")}
+        out = {k: np.empty(n) for k in ("score", "transient_cost", *WINDOW_MEANS)}
         firsts = []
         for lo in range(0, n, self.batch):
             chunk = self.conditions[lo:lo + self.batch]
@@ -173,7 +178,7 @@ class BatchScorer:
             for p in (pols if pols is not None else [policy]):
                 p.reset(self.seed)
             r = np.full((self.batch, self.h), self.r_min)
-            stall = np.full((self.batch, self.h), np.nan)
+            means = {key: np.full((self.batch, self.h), np.nan) for key in WINDOW_MEANS}
             done = np.zeros(self.batch, bool)
             for k in range(self.h):
                 act = policy.act(obs) if pols is None else np.stack([p.act(obs[i]) for i, p in enumerate(pols)])
@@ -184,7 +189,8 @@ class BatchScorer:
                 # entries of r instead (run_episode_v1 does the same)
                 raw = np.where(term, raw - self.r_min * (self.h - k - 1), raw)
                 r[live, k] = raw[live]
-                stall[live, k] = np.asarray(info["dynamic_stall_area_fraction"])[live]
+                for key, m_k in means.items():
+                    m_k[live, k] = np.asarray(info[key])[live]
                 done |= term | trunc
                 if done.all():
                     break
@@ -193,10 +199,10 @@ class BatchScorer:
             out["score"][lo:lo + m] = r[:m, self.w0:].mean(axis=1)
             out["transient_cost"][lo:lo + m] = -r[:m, :self.w0].mean(axis=1)
             with np.errstate(all="ignore"):
-                w = stall[:m, self.w0:]
-                cnt = np.isfinite(w).sum(axis=1)
-                out["dynamic_stall_area_fraction"][lo:lo + m] = np.where(cnt > 0, np.nansum(w, axis=1) /
-                                                                         np.maximum(cnt, 1), np.nan)
+                for key, m_k in means.items():
+                    w = m_k[:m, self.w0:]
+                    cnt = np.isfinite(w).sum(axis=1)
+                    out[key][lo:lo + m] = np.where(cnt > 0, np.nansum(w, axis=1) / np.maximum(cnt, 1), np.nan)
         if self.first_obs is None:
             self.first_obs = np.concatenate(firsts)
         return out
