@@ -5,13 +5,16 @@ azimuth on chosen test conditions beside the reference law's, and what the agent
   actuator) against its azimuth ψ (from ``blade0.sin_psi``/``cos_psi``) over the episode's last revolution, inside
   the scored window, for each policy on the same conditions and seed.
 * ``sensitivity``: at the decision states an agent visits on test conditions (the observation at each revolution's
-  start, normalised by the agent's own VecNormalize statistics), the change of its deterministic action when one
-  group of observations is raised by one standard deviation (+1 in normalised units; rotor_env's OBS names): the
-  gust and airspeed sensors, the pilot's trim residuals, the dynamic-stall state (separation points and vortex
-  times), the stall margins, the root moments and the flight condition. Reported as the mean |Δ action| over the
-  states, in action units (the offsets' scale: agents.revolution.default_scale), beside the spread (standard
-  deviation) of the action itself over those states. A recurrent agent's action depends on its LSTM state too: it
-  is left out of the study (only feed-forward agents are probed).
+  start, normalised by the agent's own VecNormalize statistics), the change of its deterministic action when ONE
+  observation entry is raised by one standard deviation (+1 in normalised units), entry by entry, summarised per
+  group of entries (rotor_env's OBS names): the gust and airspeed sensors, the pilot's trim residuals, the
+  dynamic-stall state (separation points and vortex times), the stall margins, the root moments, the flight
+  condition, the pilot's controls, the manoeuvre stick inputs. Per group: the mean over its entries of the mean
+  |Δ action| over the states (a per-entry figure, so groups of 2 and of 30 entries compare) and the largest entry's.
+  Entries that do not vary over the visited states (e.g. the stick inputs outside the manoeuvre task) are left out:
+  a +1 step there is outside anything the agent saw. In action units (the offsets' scale:
+  agents.revolution.default_scale), beside the spread (standard deviation) of the action itself over the states. A
+  recurrent agent's action depends on its LSTM state too: it is left out (only feed-forward agents are probed).
 """
 
 from __future__ import annotations
@@ -21,6 +24,8 @@ from typing import Any
 
 import numpy as np
 
+#: an entry whose normalised value varies less than this over the visited states is not probed
+VARIES = 1e-3
 #: observation groups probed by :func:`sensitivity`: a name → a predicate on OBS names
 GROUPS = {
     "gust and airspeed sensors": lambda n: n in ("airspeed_sensor", "vertical_gust_sensor"),
@@ -97,19 +102,25 @@ def sensitivity(agent: Any, states: np.ndarray, obs_names: Sequence[str]) -> dic
     base = np.clip(np.asarray(predict(states), dtype=float), -1.0, 1.0)
     out: dict[str, Any] = {"n_states": int(len(states)), "action_std": base.std(axis=0).round(5).tolist(),
                            "action_mean": base.mean(axis=0).round(5).tolist(), "groups": {}}
+    varies = states.std(axis=0) > VARIES
     for g, pred in GROUPS.items():
-        idx = [i for i, n in enumerate(obs_names) if pred(n)]
+        idx = [i for i, n in enumerate(obs_names) if pred(n) and varies[i]]
         if not idx:
             continue
-        x = states.copy()
-        x[:, idx] += 1.0
-        a = np.clip(np.asarray(predict(x), dtype=float), -1.0, 1.0)
-        out["groups"][g] = {"entries": len(idx), "mean_abs_delta": np.abs(a - base).mean(axis=0).round(5).tolist()}
+        per = np.empty((len(idx), base.shape[1]))
+        for j, i in enumerate(idx):
+            x = states.copy()
+            x[:, i] += 1.0
+            per[j] = np.abs(np.clip(np.asarray(predict(x), dtype=float), -1.0, 1.0) - base).mean(axis=0)
+        out["groups"][g] = {"entries": len(idx), "mean_abs_delta": per.mean(axis=0).round(5).tolist(),
+                            "max_abs_delta": per.max(axis=0).round(5).tolist(),
+                            "largest_entry": [obs_names[idx[int(k)]] for k in per.argmax(axis=0)]}
     return out
 
 
 def profile_conditions(conditions: Sequence[dict], k: int = 3) -> list[int]:
-    """Indices of ``k`` conditions spread over the split's speeds (the slowest, the median, the fastest)."""
+    """Indices of ``k`` conditions spread over the split's speeds, slowest first (the slowest, the median, the
+    fastest)."""
     v = np.array([c["speed_kmh"] for c in conditions], dtype=float)
     order = np.argsort(v, kind="stable")
-    return sorted({int(order[int(round(q * (len(v) - 1)))]) for q in np.linspace(0.0, 1.0, k)})
+    return list(dict.fromkeys(int(order[int(round(q * (len(v) - 1)))]) for q in np.linspace(0.0, 1.0, k)))

@@ -15,7 +15,7 @@ The goal's three tests (issue "learned agents", item 4), stated as computed:
    condition, with its percentile-bootstrap 95 % interval over conditions entirely above 0; at the other
    difficulties the shipped agent (trained at medium) flies their test split;
 3. *root moment*: the window-mean root-moment exceedance, averaged over conditions, no more than that of the
-   reference law and of the paper's law (the laws it is compared with).
+   reference law and of the paper's law (the laws it is compared with; ``EXCEEDANCE_TOL`` absorbs only rounding).
 """
 
 from __future__ import annotations
@@ -30,6 +30,7 @@ from . import stats
 ROOT = Path(__file__).resolve().parents[1]
 DOC = ROOT / "docs" / "results.md"
 IMG = ROOT / "docs" / "img"
+EXCEEDANCE_TOL = 1e-12
 LABEL = {"hinged": "hinged", "sector": "paper's sector law", "best_sector": "best_sector", "scheduled": "scheduled",
          "fourier": "fourier", "ppo": "PPO", "sac": "SAC", "recurrent_ppo": "RecurrentPPO"}
 
@@ -48,6 +49,14 @@ def task_scores(t: dict[str, Any], metric: str = "score") -> dict[str, np.ndarra
     for name, s in t.get("shipped", {}).items():
         out[f"{name} shipped"] = _arr([s["metrics"][metric]])
     return out
+
+
+def _label(p: str, t: dict[str, Any]) -> str:
+    """A policy's printed name in one task's tables (a shipped agent with its seed)."""
+    if p.endswith(" shipped"):
+        name = p[:-len(" shipped")]
+        return f"{LABEL.get(name, name)} shipped (seed {t['shipped'][name]['seed']})"
+    return LABEL.get(p, p)
 
 
 def paired_gain(agent: np.ndarray, law: np.ndarray, n_boot: int, seed: int = 0) -> dict[str, float]:
@@ -80,11 +89,11 @@ def goal_of(t: dict[str, Any], gen: dict[str, Any], algo: str, n_boot: int) -> d
     return {"iqm": iqm, "beats_reference": iqm["ci_low"] > 1.0,
             "paper": paper, "beats_paper": all(p["ci_low"] > 0 for p in paper.values()),
             "exceedance": {k: ex_mean[k] for k in (algo, name, t["reference"], "sector") if k in ex_mean},
-            "exceedance_ok": ex_mean[algo] <= min(ex_mean[t["reference"]], ex_mean["sector"]),
+            "exceedance_ok": ex_mean[algo] <= min(ex_mean[t["reference"]], ex_mean["sector"]) + EXCEEDANCE_TOL,
             "summary": summ}
 
 
-def _curve_plot(task: str, t: dict[str, Any], val_scale: tuple[float, float], out: Path) -> Path:
+def _curve_plot(task: str, t: dict[str, Any], val_scale: tuple[float, float], out: Path, n_boot: int) -> Path:
     from .curves import band_of, plot_bands
 
     h, r = val_scale
@@ -92,7 +101,7 @@ def _curve_plot(task: str, t: dict[str, Any], val_scale: tuple[float, float], ou
     for algo, g in t["learned"].items():
         curves = [(c["curve"]["env_steps"], (np.array(c["curve"]["validation_mean"]) - h) / (r - h),
                    (c["curve"]["base"] - h) / (r - h)) for c in g["runs"]]
-        bands[LABEL.get(algo, algo)] = band_of(curves)
+        bands[LABEL.get(algo, algo)] = band_of(curves, n_boot)
     return plot_bands(bands, out, f"{task}: validation learning curves (95 % bootstrap band over seeds)",
                       "normalised validation score (hinged 0, reference 1)")
 
@@ -108,10 +117,14 @@ def _profile_plot(task: str, summ: dict[str, Any], sc: dict[str, np.ndarray], t:
     ref = t["reference"]
     h, r = sc["hinged"].mean(axis=0), sc[ref].mean(axis=0)
     kept = stats.normalized_scores(h, h, r).kept
-    taus = np.linspace(-0.5, 2.0, 51)
+    zs = {p: stats.normalized_scores(sc[p], h, r).scores[:, kept] for p in ("sector", ref, *t["learned"])}
+    # the thresholds span where the learned set-ups and the reference lie (2nd-98th percentile, 10 % margin)
+    pool = np.concatenate([zs[p].ravel() for p in (ref, *t["learned"])])
+    lo, hi = np.nanpercentile(pool, [2, 98])
+    pad = 0.1 * max(hi - lo, 0.1)
+    taus = np.linspace(lo - pad, hi + pad, 61)
     fig, ax = plt.subplots(figsize=(7, 4))
-    for p in ("sector", ref, *t["learned"]):
-        z = stats.normalized_scores(sc[p], h, r).scores[:, kept]
+    for p, z in zs.items():
         e = stats.performance_profile(z, taus, n_boot=n_boot, resample="both")
         ax.plot(taus, e.value, label=f"{LABEL.get(p, p)} ({sc[p].shape[0]} seed{'s' if sc[p].shape[0] > 1 else ''})")
         ax.fill_between(taus, e.low, e.high, alpha=0.2)
@@ -160,15 +173,21 @@ def _behaviour_lines(task: str, b: dict[str, Any], img_rel: str) -> list[str]:
     sens = b.get("sensitivity")
     if sens:
         offs = b.get("offsets") or [str(k) for k in range(len(sens["action_std"]))]
-        lines += [f"What it reacts to: mean |Δ action| when one observation group is raised by one standard "
-                  f"deviation, over its {sens['n_states']} decision states on the first 50 test conditions "
-                  "(action units: one unit is agents.revolution.default_scale's offset of that number; first row: "
-                  "the action's own spread over those states):", "",
-                  "| observations | entries | " + " | ".join(offs) + " |", "|---|---|" + "---|" * len(offs),
+        lines += [f"What it reacts to: the mean |Δ action| when ONE observation entry is raised by one standard "
+                  f"deviation, over its {sens['n_states']} decision states on the first 50 test conditions, averaged "
+                  "over the group's entries (entries that never vary there left out), and the group's most "
+                  "influential entry (action units: one unit is agents.revolution.default_scale's offset of that "
+                  "number; first row: the action's own spread over those states):", "",
+                  "| observations | entries | " + " | ".join(offs) + " | largest single entry: its |Δ| (on) |",
+                  "|---|---|" + "---|" * (len(offs) + 1),
                   "| (spread of the action: its std) | | " + " | ".join(f"{x:.4f}" for x in sens["action_std"]) +
-                  " |"]
+                  " | |"]
         for g, e in sens["groups"].items():
-            lines.append(f"| {g} | {e['entries']} | " + " | ".join(f"{x:.4f}" for x in e["mean_abs_delta"]) + " |")
+            k = int(np.argmax(e.get("max_abs_delta", e["mean_abs_delta"])))
+            big = (f"`{e['largest_entry'][k]}`: {e['max_abs_delta'][k]:.4f} ({offs[k]})" if "largest_entry" in e
+                   else "")
+            lines.append(f"| {g} | {e['entries']} | " + " | ".join(f"{x:.4f}" for x in e["mean_abs_delta"]) +
+                         f" | {big} |")
         lines.append("")
     return lines
 
@@ -189,9 +208,9 @@ def _task_section(task: str, t: dict[str, Any], goal: dict[str, Any], base: dict
     for p, v in sc.items():
         e = summ["policies"][p]
         poi = summ["probability_of_improvement"][p].get(ref)
-        lines.append(f"| {LABEL.get(p, p)} | {v.shape[0]} | {_ci(e['iqm'])} | {_ci(e['mean'])} | "
+        lines.append(f"| {_label(p, t)} | {v.shape[0]} | {_ci(e['iqm'])} | {_ci(e['mean'])} | "
                      f"{np.mean(v):.4f} | {_ci(poi, '{:.2f}') if poi else '—'} | {np.nanmean(ds[p]):.4f} | "
-                     f"{np.nanmean(ex[p]):.4f} |")
+                     f"{np.nanmean(ex[p]):.1e} |")
     if ceil:
         lines.append(f"| open-loop ceiling (docs/baselines.md) | 1 | {_ci(ceil['iqm'])} | {_ci(ceil['mean'])} | "
                      f"{base['test_mean']['open_loop_ceiling']:.4f} | | | |")
@@ -235,7 +254,7 @@ def render(doc: dict[str, Any], md: Path | None = None, n_boot: int = 2000) -> s
         b = bases[task]
         if t["learned"]:
             _curve_plot(task, t, (b["validation_mean"]["hinged"], b["validation_mean"][t["reference"]]),
-                        img / f"results_v1_curves_{task}.png")
+                        img / f"results_v1_curves_{task}.png", n_boot)
             first = next(iter(goals[task].values()))
             _profile_plot(task, first["summary"], task_scores(t), t, img / f"results_v1_profile_{task}.png", n_boot)
             if t.get("behaviour"):
@@ -253,35 +272,35 @@ def render(doc: dict[str, Any], md: Path | None = None, n_boot: int = 2000) -> s
             "## The goal (issue \"learned agents\", item 4)", "",
             "| task | set-up | normalised IQM [95 % CI] | beats the reference | gain over the paper's law per step, "
             "by difficulty [95 % CI] | beats the paper's law everywhere | root-moment exceedance: agent / reference / "
-            "paper's | no more than the fixed laws |", "|---|---|---|---|---|---|---|---|"]
+            "paper's | no more than the reference and the paper's law |", "|---|---|---|---|---|---|---|---|"]
     for task, gs in goals.items():
         ref = doc["tasks"][task]["reference"]
         for algo, g in gs.items():
-            gains = "; ".join(f"{d} {_ci(p, '{:+.3f}')}" for d, p in sorted(g["paper"].items(),
-                                                                           key=lambda kv: kv[0]))
+            order = ("easy", "medium", "hard")
+            gains = "; ".join(f"{d} {_ci(g['paper'][d], '{:+.3f}')}" for d in order if d in g["paper"])
             e = g["exceedance"]
             lines_ok = "yes" if g["exceedance_ok"] else "**no**"
             head.append(f"| {task} | {LABEL.get(algo, algo)} | {_ci(g['iqm'])} | "
                         f"{'yes' if g['beats_reference'] else '**no**'} | {gains} | "
-                        f"{'yes' if g['beats_paper'] else '**no**'} | {e[algo]:.4f} / {e[ref]:.4f} / "
-                        f"{e['sector']:.4f} | {lines_ok} |")
+                        f"{'yes' if g['beats_paper'] else '**no**'} | {e[algo]:.1e} / {e[ref]:.1e} / "
+                        f"{e['sector']:.1e} | {lines_ok} |")
     head.append("")
-    page = "\n".join(head + sections + _tail(doc)) + "\n"
+    page = "\n".join(head + sections + _tail(doc, baselines_of(preset, diff).get("stall_free"), n_boot)) + "\n"
     atomic_write_text(md, page)
     return page
 
 
-def _tail(doc: dict[str, Any]) -> list[str]:
+def _tail(doc: dict[str, Any], fixed_stall_free: dict[str, Any] | None, n_boot: int) -> list[str]:
     lines = ["## Other difficulties: the agents trained at medium on the easy and hard test splits", "",
-             "The agent carries its base law (the medium reference law) with it; that law alone is shown too, so the "
-             "residual's own effect is the difference.", "",
+             "An agent carries its base law (the medium reference law, the same for every agent of a task) with "
+             "it; that law alone is shown too, so the residual's own effect is the difference.", "",
              "| task | difficulty | agent | agent's score | its base law alone | paper's law | hinged | that "
              "difficulty's reference | agent − paper's law [95 % CI] |", "|---|---|---|---|---|---|---|---|---|"]
     for task, gen in doc["generalisation"].items():
         for diff, e in gen.items():
             for name, m in e["agents"].items():
                 bl = e.get("base_law")
-                gain = paired_gain(_arr([m["score"]]), _arr([e["fixed"]["sector"]["score"]]), 2000)
+                gain = paired_gain(_arr([m["score"]]), _arr([e["fixed"]["sector"]["score"]]), n_boot)
                 alone = f"`{bl['name']}` {np.mean(bl['metrics']['score']):.4f}" if bl else "-"
                 lines.append(f"| {task} | {diff} | {LABEL.get(name, name)} | {np.mean(m['score']):.4f} | "
                              f"{alone} | {np.mean(e['fixed']['sector']['score']):.4f} | "
@@ -290,8 +309,14 @@ def _tail(doc: dict[str, Any]) -> list[str]:
                              f"{_ci(gain, '{:+.3f}')} |")
     sf = doc.get("stall_free")
     if sf:
-        lines += ["", "Stall-free speed in level flight (agents.baselines' definition): " + ", ".join(
-            f"{LABEL.get(k, k)} {v['text']}" for k, v in sf["laws"].items()) + "."]
+        laws = {**(fixed_stall_free or {}).get("laws", {}), **sf["laws"]}
+        lines += ["", "## Stall-free speed in level flight", "",
+                  f"The highest speed on a {sf['grid_kmh'][2]:g} km/h grid from {sf['grid_kmh'][0]:g} km/h at and "
+                  f"below which every one of the medium test split's {sf['pairs']} (mass, altitude) pairs that trims "
+                  f"keeps its steady-state dynamic-stall area under {100 * sf['limit']:g} % (agents.baselines' "
+                  "definition; the fixed laws' from docs/baselines.md):", "",
+                  "| policy | stall-free speed |", "|---|---|"] + [
+            f"| {LABEL.get(k, k)} | {v['text']} |" for k, v in laws.items()]
     wall, cmd = doc.get("wall_s", 0), doc["command"]
     walls = wall if isinstance(wall, dict) else {"all tasks": wall}
     cmds = cmd if isinstance(cmd, dict) else {"all tasks": cmd}

@@ -62,7 +62,7 @@ def run_json(run: Path) -> dict[str, Any]:
     """A finished run's record for the results (its summary's budget, wall time and env record, its best
     checkpoint, and its validation curve in env steps)."""
     from .curves import load_curve
-    from .ship_v1 import run_record, sha256
+    from .ship_v1 import relative_command, run_record, sha256
 
     rec = run_record(run)
     s = rec["summary"]
@@ -78,7 +78,8 @@ def run_json(run: Path) -> dict[str, Any]:
             "curve": {"env_steps": [int(x) for x in steps], "validation_mean": [float(y) for y in mean],
                       "base": base},
             "best_model_sha256": sha256(run / "best" / "best_model.zip"),
-            "config": s["config"], "command": s.get("command"), "folder": f"{run.parent.name}/{run.name}"}
+            "config": s["config"], "command": relative_command(s.get("command"), run),
+            "folder": f"{run.parent.name}/{run.name}"}
 
 
 def find_runs(root: Path) -> dict[tuple[str, str, str], list[Path]]:
@@ -91,8 +92,12 @@ def find_runs(root: Path) -> dict[tuple[str, str, str], list[Path]]:
             continue
         key = (task_of(env["env_id"]), env["difficulty"], env.get("algo", "ppo"))
         groups.setdefault(key, []).append(s.parent)
-    for runs in groups.values():
+    for key, runs in groups.items():
         runs.sort(key=lambda r: int(r.name.split("_")[-1]))
+        seeds = [r.name for r in runs]
+        if len(set(seeds)) != len(seeds):       # two folders of one set-up (another budget?): not one distribution
+            raise ValueError(f"{key}: the same seed in several run folders ({', '.join(map(str, runs))}): give "
+                             "--evaluate a root holding one folder per set-up")
     return groups
 
 
@@ -249,22 +254,36 @@ def evaluate(root: Path, *, preset: str, difficulty: str, stall_free: bool, prog
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0],
-                                 epilog="SB3 model files are pickles: evaluate only trusted runs.")
+    ap = argparse.ArgumentParser(
+        description="Fly the learned RotorSLES-v1 agents and the fixed laws on the test split (--evaluate), and "
+                    "render docs/results.md from learned_<difficulty>.json.",
+        epilog="python -m agents.results_v1                      # render only (seconds)\n"
+               "python -m agents.results_v1 --evaluate runs/v1 --stall-free   # every finished run (minutes)\n"
+               "SB3 model files are pickles: evaluate only trusted runs.",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--evaluate", metavar="ROOT", default=None,
                     help="fly every finished run under ROOT (ROOT/NAME/seed_N) and the shipped agents on the test "
                          "split first, writing the JSON (minutes); without it, only render")
     ap.add_argument("--preset", default="mi8_v1")
     ap.add_argument("--difficulty", default="medium", choices=DIFFICULTIES, help="the runs' training difficulty")
     ap.add_argument("--stall-free", action="store_true", help="with --evaluate: the level agents' stall-free speed")
+    ap.add_argument("--behaviour", action="store_true",
+                    help="re-fly only the shipped PPO agents' behaviour study (agents.behaviour_v1) of --tasks into "
+                         "the existing JSON")
     ap.add_argument("--tasks", nargs="+", choices=tuple(TASK_IDS), default=tuple(TASK_IDS),
                     help="with --evaluate: only these tasks (the JSON's other tasks are kept)")
     ap.add_argument("--out", default=None, help="the JSON (default agents/policies/PRESET/v1/learned_DIFF.json)")
     ap.add_argument("--md", default=None, help="the page (default docs/results.md)")
     ap.add_argument("--n-boot", type=int, default=2000, help="bootstrap replicates of every interval")
     a = ap.parse_args(argv)
+    from rotor_env.config import ConfigError, check_integer
     from rotor_env.io_utils import atomic_write_json
 
+    try:
+        check_integer("--n-boot", a.n_boot, 100, 1_000_000)
+    except ConfigError as exc:
+        print(f"results_v1: error: {exc}", file=sys.stderr)
+        return 2
     from . import report_v1
     out = Path(a.out) if a.out else learned_path(a.preset, a.difficulty)
     if a.evaluate is not None:
@@ -293,8 +312,19 @@ def main(argv: list[str] | None = None) -> int:
     if not out.is_file():
         print(f"results_v1: error: {out} is missing: run with --evaluate ROOT first", file=sys.stderr)
         return 2
-    md = report_v1.render(json.loads(out.read_text()), Path(a.md) if a.md else None, n_boot=a.n_boot)
-    print(md)
+    if a.behaviour:
+        from rotor_env.envs.v1.conditions import SPLITS, load_split
+
+        doc = json.loads(out.read_text())
+        for task in a.tasks:
+            t = doc["tasks"][task]
+            t["behaviour"] = behaviour(task, load_split(a.preset, task, a.difficulty, SPLITS[2]), preset=a.preset,
+                                       difficulty=a.difficulty, reference=t["reference"])
+            print(f"{task}: behaviour of the shipped ppo re-flown", file=sys.stderr)
+        atomic_write_json(out, doc)
+    md = Path(a.md) if a.md else report_v1.DOC
+    report_v1.render(json.loads(out.read_text()), md, n_boot=a.n_boot)
+    print(f"wrote {md} (and its plots in {md.parent / 'img'})")
     return 0
 
 

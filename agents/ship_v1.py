@@ -34,6 +34,16 @@ def sha256(path: Path) -> str:
     return h.hexdigest()
 
 
+def relative_command(command: str | None, run: Path) -> str | None:
+    """A run's recorded train.py command with its output folder written as the run was named here (``run``'s
+    parent, e.g. runs/v1/level_ppo) instead of the absolute path train.py saw: no machine's paths are shipped."""
+    if command is None:
+        return None
+    for full in (Path(run).resolve().parent, Path(run).absolute().parent):    # through a symlink, and not
+        command = command.replace(str(full), str(Path(run).parent))
+    return command
+
+
 def run_record(run: Path) -> dict[str, Any]:
     """A finished run's summary and its best checkpoint (refused, naming what is missing, otherwise)."""
     s, b = run / "summary.json", run / "best" / "best.json"
@@ -45,6 +55,30 @@ def run_record(run: Path) -> dict[str, Any]:
     if summary.get("env", {}).get("decision") != "revolution":
         raise ValueError(f"{run}: not a RotorSLES-v1 revolution-level run (its env record: {summary.get('env')})")
     return {"run": run, "summary": summary, "best": json.loads(b.read_text())}
+
+
+def copy_for_inference(src: Path, dst: Path) -> None:
+    """``src``'s model zip at ``dst`` with every optimizer's state emptied (Adam's moment estimates are two copies
+    of the weights, 6.6 MB of a RecurrentPPO's 10 MB; they matter only to further training): loaded, its optimizers'
+    ``state`` cleared, its TensorBoard folder dropped, saved atomically. The network's weights, the saved env record
+    and every other entry are kept,
+    so the agent's actions are unchanged (tests/agents/test_results_v1.py reflies it)."""
+    import os
+
+    from .revolution import saved_record
+    from .training_v1 import algo_class
+
+    model = algo_class(saved_record(src).get("algo", "ppo")).load(str(src), device="cpu")
+    for attr in model._get_torch_save_params()[0]:
+        obj = model
+        for part in attr.split("."):
+            obj = getattr(obj, part)
+        if hasattr(obj, "state") and hasattr(obj, "param_groups"):      # a torch optimizer
+            obj.state.clear()
+    model.tensorboard_log = None          # the training run's log folder: a path of the machine that trained it
+    tmp = dst.with_name(dst.name + ".partial.zip")
+    model.save(str(tmp))
+    os.replace(tmp, dst)
 
 
 def ship(runs: list[Path], name: str = "ppo", dest: Path | None = None) -> dict[str, Any]:
@@ -67,11 +101,14 @@ def ship(runs: list[Path], name: str = "ppo", dest: Path | None = None) -> dict[
     dest = Path(dest) if dest else SHIPPED / preset / "v1" / f"{task_of(env_id)}_{difficulty}_{name}"
     dest.mkdir(parents=True, exist_ok=True)
     atomic_copy(run / "best" / "vecnormalize.pkl", dest / "vecnormalize.pkl")
-    atomic_copy(run / "best" / "best_model.zip", dest / "model.zip")
+    copy_for_inference(run / "best" / "best_model.zip", dest / "model.zip")
     steps = int(s["steps_per_decision"])
     manifest = {
         "name": name, "env_id": env_id, "task": task_of(env_id), "difficulty": difficulty, "preset": preset,
         "files": {f: sha256(dest / f) for f in ("model.zip", "vecnormalize.pkl")},
+        # the run's own checkpoint, before its optimizer state was emptied (copy_for_inference)
+        "source_sha256": {"model.zip": sha256(run / "best" / "best_model.zip"),
+                          "vecnormalize.pkl": sha256(run / "best" / "vecnormalize.pkl")},
         "env": s["env"], "algo": s["env"].get("algo", "ppo"),
         "selected": {"by": "the best mean window score on the validation split's first "
                            f"{s['config']['train']['eval_conditions']} conditions, among {len(recs)} run(s)",
@@ -81,7 +118,7 @@ def ship(runs: list[Path], name: str = "ppo", dest: Path | None = None) -> dict[
                      "base_law_validation_score": s.get("base_law_validation_score"),
                      "candidates": {str(r["run"]): float(r["best"]["mean_reward"]) for r in recs}},
         "training": {"env_steps": s["env_steps"], "wall_time_s": s["wall_time_s"], "seed": s["seed"],
-                     "config": s["config"], "command": s.get("command")},
+                     "config": s["config"], "command": relative_command(s.get("command"), run)},
         "command": "python -m agents.ship_v1 " + shlex.join(str(r) for r in runs) + f" --name {name}",
     }
     atomic_write_json(dest / "manifest.json", manifest)

@@ -6,6 +6,7 @@ fresh PPO starts at the base law. rl_zoo3 itself is not needed here (nor a depen
 from __future__ import annotations
 
 import importlib.util
+import tomllib
 from pathlib import Path
 
 import gymnasium as gym
@@ -46,4 +47,10 @@ def test_zoo_callback_zeroes_the_action_head_and_the_file_names_every_task():
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     assert set(mod.hyperparams) == {"RotorSLES-v1", "RotorSLESTurbulence-v1", "RotorSLESManoeuvre-v1"}
-    assert mod.hyperparams["RotorSLES-v1"]["gamma"] == 0.93 and mod.hyperparams["RotorSLES-v1"]["n_envs"] % 2 == 0
+    # the zoo file's values are train.py's default configuration's (agents/configs/ppo_v1.toml)
+    cfg = tomllib.loads((ROOT / "agents" / "configs" / "ppo_v1.toml").read_text())
+    for hp in mod.hyperparams.values():
+        assert {k: hp[k] for k in cfg["ppo"]} == cfg["ppo"]
+        assert hp["n_envs"] == 2 * cfg["train"]["n_envs"]                      # agents and their twins
+        assert hp["n_timesteps"] * 36 == 663552
+        assert eval(hp["policy_kwargs"], {}) == cfg["policy_kwargs"]            # noqa: S307 (the file's literal)
