@@ -61,22 +61,22 @@ def _label(p: str, t: dict[str, Any]) -> str:
 
 def paired_gain(agent: np.ndarray, law: np.ndarray, n_boot: int, seed: int = 0) -> dict[str, float]:
     """Mean over conditions of (the agent's seed mean − the law) with a percentile-bootstrap 95 % interval over
-    conditions."""
+    conditions (agents.stats' bootstrap, conditions resampled)."""
     d = np.nanmean(agent, axis=0) - law.mean(axis=0)
-    rng = np.random.default_rng(seed)
-    boot = d[rng.integers(0, d.size, (n_boot, d.size))].mean(axis=1)
-    return {"value": float(d.mean()), "ci_low": float(np.percentile(boot, 2.5)),
-            "ci_high": float(np.percentile(boot, 97.5))}
+    e = stats.stratified_bootstrap_ci(d[None, :], stats.aggregate_mean, n_boot, seed=seed, resample="conditions")
+    return {"value": float(e.value), "ci_low": float(e.low), "ci_high": float(e.high)}
 
 
 def _ci(e: dict[str, float], f: str = "{:.3f}") -> str:
     return f"{f.format(e['value'])} [{f.format(e['ci_low'])}, {f.format(e['ci_high'])}]"
 
 
-def goal_of(t: dict[str, Any], gen: dict[str, Any], algo: str, n_boot: int) -> dict[str, Any]:
-    """The goal's three tests (module docstring) for one task and learned set-up."""
+def goal_of(t: dict[str, Any], gen: dict[str, Any], algo: str, n_boot: int,
+            summ: dict[str, Any] | None = None) -> dict[str, Any]:
+    """The goal's three tests (module docstring) for one task and learned set-up; ``summ`` the task's
+    stats.summarize of :func:`task_scores` when already computed (it is the same for every set-up of the task)."""
     sc = task_scores(t)
-    summ = stats.summarize(sc, reference=t["reference"], n_boot=n_boot)
+    summ = summ or stats.summarize(sc, reference=t["reference"], n_boot=n_boot)
     iqm = summ["policies"][algo]["iqm"]
     ex = task_scores(t, "root_moment_exceedance")
     ex_mean = {k: float(np.nanmean(v)) for k, v in ex.items()}
@@ -106,7 +106,7 @@ def _curve_plot(task: str, t: dict[str, Any], val_scale: tuple[float, float], ou
                       "normalised validation score (hinged 0, reference 1)")
 
 
-def _profile_plot(task: str, summ: dict[str, Any], sc: dict[str, np.ndarray], t: dict[str, Any], out: Path,
+def _profile_plot(task: str, sc: dict[str, np.ndarray], t: dict[str, Any], out: Path,
                   n_boot: int) -> Path:
     import matplotlib
     matplotlib.use("Agg")
@@ -246,17 +246,20 @@ def render(doc: dict[str, Any], md: Path | None = None, n_boot: int = 2000) -> s
     img = md.parent / "img"
     img.mkdir(parents=True, exist_ok=True)
     diff, preset = doc["difficulty"], doc["preset"]
-    bases = baselines_of(preset, diff)["tasks"]
+    shipped_baselines = baselines_of(preset, diff)
+    bases = shipped_baselines["tasks"]
     goals: dict[str, dict[str, Any]] = {}
     sections: list[str] = []
     for task, t in doc["tasks"].items():
-        goals[task] = {algo: goal_of(t, doc["generalisation"].get(task, {}), algo, n_boot) for algo in t["learned"]}
+        summ = stats.summarize(task_scores(t), reference=t["reference"], n_boot=n_boot) if t["learned"] else None
+        goals[task] = {algo: goal_of(t, doc["generalisation"].get(task, {}), algo, n_boot, summ)
+                       for algo in t["learned"]}
         b = bases[task]
         if t["learned"]:
             _curve_plot(task, t, (b["validation_mean"]["hinged"], b["validation_mean"][t["reference"]]),
                         img / f"results_v1_curves_{task}.png", n_boot)
             first = next(iter(goals[task].values()))
-            _profile_plot(task, first["summary"], task_scores(t), t, img / f"results_v1_profile_{task}.png", n_boot)
+            _profile_plot(task, task_scores(t), t, img / f"results_v1_profile_{task}.png", n_boot)
             if t.get("behaviour"):
                 _stiffness_plot(task, t["behaviour"], img / f"results_v1_stiffness_{task}.png")
             sections += _task_section(task, t, first, b, diff, "img")
@@ -285,7 +288,7 @@ def render(doc: dict[str, Any], md: Path | None = None, n_boot: int = 2000) -> s
                         f"{'yes' if g['beats_paper'] else '**no**'} | {e[algo]:.1e} / {e[ref]:.1e} / "
                         f"{e['sector']:.1e} | {lines_ok} |")
     head.append("")
-    page = "\n".join(head + sections + _tail(doc, baselines_of(preset, diff).get("stall_free"), n_boot)) + "\n"
+    page = "\n".join(head + sections + _tail(doc, shipped_baselines.get("stall_free"), n_boot)) + "\n"
     atomic_write_text(md, page)
     return page
 

@@ -109,13 +109,12 @@ def _fly(scorer: BatchScorer, policy: Any) -> dict[str, list[float | None]]:
     return _metrics(scorer.fly(policy.bind(scorer.ctx)))
 
 
-def _agent(model_dir: Path) -> Any:
-    from .revolution import policy_from_run
+def _agent(model_dir: Path, task: str, preset: str = "mi8_v1", difficulty: str = "medium") -> Any:
+    """The revolution-level agent of a run folder (its best/) or a shipped folder, refused if trained on another
+    task (agents.tune_v1's ``ppo:PATH`` loader)."""
+    from .tune_v1 import _v1_agent
 
-    model = model_dir / "model.zip" if (model_dir / "model.zip").is_file() else model_dir / "best" / "best_model.zip"
-    vn = model_dir / "vecnormalize.pkl" if (model_dir / "vecnormalize.pkl").is_file() else \
-        model_dir / "best" / "vecnormalize.pkl"
-    return policy_from_run(str(model), str(vn))
+    return _v1_agent(f"ppo:{model_dir}", preset, task, difficulty)
 
 
 def test_scorer(preset: str, task: str, difficulty: str, n_conditions: int | None = None) -> BatchScorer:
@@ -146,7 +145,7 @@ def evaluate_task(task: str, groups: dict[str, list[Path]], *, preset: str, diff
         g: dict[str, Any] = {"algo": algo, "seeds": [], "runs": [], "metrics": {k: [] for k in METRICS}}
         for run in runs:
             rec = run_json(run)
-            m = _fly(scorer, _agent(run))
+            m = _fly(scorer, _agent(run, task, preset, difficulty))
             g["seeds"].append(rec["seed"])
             g["runs"].append(rec)
             for k in METRICS:
@@ -160,7 +159,7 @@ def evaluate_task(task: str, groups: dict[str, list[Path]], *, preset: str, diff
             man = json.loads((d / "manifest.json").read_text())
             out["shipped"][name] = {"algo": man.get("algo", algo), "seed": man["selected"]["seed"],
                                     "validation_score": man["selected"]["validation_score"],
-                                    "metrics": _fly(scorer, _agent(d))}
+                                    "metrics": _fly(scorer, _agent(d, task, preset, difficulty))}
             progress(f"{task}: shipped {name} test {np.mean(out['shipped'][name]['metrics']['score']):.4f}")
     if "ppo" in out["shipped"]:
         out["behaviour"] = behaviour(task, scorer.conditions, preset=preset, difficulty=difficulty,
@@ -181,10 +180,10 @@ def behaviour(task: str, conditions: list[dict], *, preset: str, difficulty: str
     sub = BatchScorer(TASK_IDS[task], [conditions[i] for i in picks], difficulty=difficulty, batch=len(picks))
     laws = {law: v1_policy_factory(law, preset, task, difficulty)(sub.ctx) for law in dict.fromkeys(
         (reference, "sector"))}
-    prof = bv.stiffness_profiles(sub, {**laws, "ppo": _agent(agent_dir)})
+    prof = bv.stiffness_profiles(sub, {**laws, "ppo": _agent(agent_dir, task, preset, difficulty)})
     first = conditions[:50]
     probe = BatchScorer(TASK_IDS[task], first, difficulty=difficulty, batch=len(first))
-    agent = _agent(agent_dir)
+    agent = _agent(agent_dir, task, preset, difficulty)
     one = gym.make(f"rotor_env:{TASK_IDS[task]}", difficulty=difficulty, preset=preset)
     names = list(one.unwrapped.obs_names)
     one.close()
@@ -221,7 +220,7 @@ def generalisation(task: str, *, preset: str, trained: str, progress: Callable[[
         for law in dict.fromkeys(("hinged", "sector", ref)):
             entry["fixed"][law] = _fly(scorer, v1_policy_factory(law, preset, task, diff)(scorer.ctx))
         for name, d in agents.items():
-            agent = _agent(d)
+            agent = _agent(d, task, preset, diff)
             entry["agents"][name] = _fly(scorer, agent)
             if name == "ppo":      # the law it offsets (the trained difficulty's reference) alone: the residual's share
                 entry["base_law"] = {"name": f"{trained} {agent.base.name}", "metrics": _fly(scorer, agent.base)}

@@ -139,7 +139,7 @@ def test_shipped_agent_reproduces_its_results_row(folder):
     man = json.loads((folder / "manifest.json").read_text())
     row = json.loads(LEARNED.read_text())["tasks"][man["task"]]["shipped"][man["name"]]["metrics"]
     scorer = results_v1.test_scorer("mi8_v1", man["task"], "medium", N_REPRO)
-    got = results_v1._fly(scorer, results_v1._agent(folder))
+    got = results_v1._fly(scorer, results_v1._agent(folder, man["task"]))
     for k in ("score", "root_moment_exceedance", "dynamic_stall_area_fraction"):
         assert np.allclose(got[k], row[k][:N_REPRO], rtol=0, atol=REPRO_TOL), (k, got[k], row[k][:N_REPRO])
 
