@@ -202,7 +202,7 @@ def test_v1_sweep_file_reads_and_every_point_is_a_valid_config():
     from agents.sweep import _toml_value, load_any_config, read_sweep
     from agents.training_v1 import DEFAULT_CONFIG_V1, train_one_v1
 
-    for name, n in (("sweep_v1.toml", 18), ("sweep_v1_short.toml", 9)):
+    for name, n in (("sweep_v1.toml", 12), ("sweep_v1_short.toml", 9)):
         points, fixed = read_sweep(ROOT / "agents" / "configs" / name)
         assert len(points) == n, name
         for p in points:
