@@ -9,8 +9,9 @@ installed (`pip install -e .`) and rl_zoo3 installed (`pip install rl_zoo3`; not
 
 The zoo counts model steps: here one decision a revolution (36 env steps) of each of the 32 agents; n_envs = 64
 single envs are the 32 agents and their 32 twins (agents.zoo.paired_revolution). n_timesteps 18,432 decisions =
-663,552 env steps, the budget of docs/results.md's runs. The values are ppo_v1.toml's (these were not chosen by a
-Ray Tune sweep: agents/configs/sweep_v1.toml is defined but has not been run; docs/agents_v1.md).
+663,552 env steps, the budget of docs/results.md's runs. The values are ppo_v1.toml's: the learning rate, the
+discount and gSDE's log_std_init chosen by the Ray Tune sweep agents/configs/sweep_v1.toml on the validation split
+(docs/agents_v1.md).
 """
 
 _PPO = dict(
@@ -20,7 +21,7 @@ _PPO = dict(
     n_steps=24,
     batch_size=256,
     n_epochs=5,
-    learning_rate=1e-4,
+    learning_rate=1e-3,
     gamma=0.93,
     gae_lambda=0.95,
     clip_range=0.2,
@@ -29,7 +30,7 @@ _PPO = dict(
     max_grad_norm=0.5,
     use_sde=True,
     sde_sample_freq=-1,
-    policy_kwargs="dict(log_std_init=-3.0, net_arch=[64, 64])",
+    policy_kwargs="dict(log_std_init=-2.0, net_arch=[64, 64])",
     normalize="{'norm_obs': True, 'norm_reward': True, 'clip_obs': 10.0}",
     vec_env_wrapper=[{"agents.zoo.paired_revolution": {"base_law": "reference"}}],
     callback="agents.zoo.ZeroActionHead",
