@@ -6,15 +6,19 @@ trial trains one seed (``train.seed`` in the grid, default the config's first se
 agents.training.train_one, or agents.training_v1.train_one_v1 for a RotorSLES-v1 config (agents/configs/
 ppo_v1.toml: each trial's ``best_mean_reward`` is then its best mean window score on the validation split, the
 sweep's selection metric; the test split is never flown). Locally by default (``ray.init()`` on this machine); on
-a cluster with ``--ray-address``.
+a cluster with ``--ray-address``. ``python -m agents.sweep SWEEP_FILE OUT_DIR`` tabulates a finished v1 sweep by its
+trials' validation curves (docs/agents_v1.md's sweep tables).
 """
 
 from __future__ import annotations
 
 import itertools
+import sys
 import tomllib
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from .training import check_config, read_config, train_one
 from .training_v1 import check_config_v1, is_v1_config, train_one_v1
@@ -57,6 +61,59 @@ def read_sweep(path: str | Path) -> tuple[list[dict[str, Any]], list[str]]:
     return points or [{}], fixed
 
 
+def trial_name(point: dict[str, Any]) -> str:
+    """A grid point's folder under the sweep's --out (``key-value`` of each entry, sorted by key)."""
+    return "_".join(f"{k.split('.')[-1]}-{v}" for k, v in sorted(point.items())) or "base"
+
+
+def table(sweep_file: str | Path, out_dir: str | Path) -> str:
+    """A markdown table of a finished v1 sweep: each trial's validation curve (the mean window score on the
+    validation conditions at each evaluation, agents.curves.load_curve), its best, and its gain over the base law
+    (the curve's entry at step 0), best trial first. Trials without a finished run are listed as missing."""
+    from .curves import load_curve
+
+    points, _ = read_sweep(sweep_file)
+    keys = sorted({k for p in points for k in p})
+    rows, missing = [], []
+    for p in points:
+        runs = sorted(Path(out_dir).glob(f"{trial_name(p)}/seed_*"))
+        if not runs or not (runs[0] / "eval" / "evaluations.npz").is_file():
+            missing.append(trial_name(p))
+            continue
+        steps, mean, base = load_curve(runs[0])
+        rows.append((float(np.max(mean)), p, steps, mean, base, runs[0].name))
+    if not rows:
+        raise ValueError(f"{out_dir}: none of the {len(points)} trials of {Path(sweep_file).name} has a finished run")
+    rows.sort(key=lambda r: -r[0])
+    grid = rows[0][2]
+    head = [k.split(".")[-1] for k in keys] + ["seed"] + [f"{x / 1e6:.2f} M" for x in grid] + ["best", "best − base"]
+    out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for best, p, steps, mean, base, seed in rows:
+        at = dict(zip(steps.tolist(), mean.tolist(), strict=True))
+        cells = [str(p.get(k, "")) for k in keys] + [seed.split("_")[-1]]
+        cells += [f"{at[x]:.4f}" if x in at else "" for x in grid] + [f"{best:.4f}", f"{best - base:+.4f}"]
+        out.append("| " + " | ".join(cells) + " |")
+    if missing:
+        out.append(f"\nNot finished: {', '.join(missing)}")
+    return "\n".join(out)
+
+
+def main(argv: list[str] | None = None) -> int:
+    import argparse
+
+    ap = argparse.ArgumentParser(description="Tabulate a finished v1 sweep's trials by their validation curves "
+                                             "(train.py --sweep runs them).")
+    ap.add_argument("sweep_file", help="the sweep's TOML file, e.g. agents/configs/sweep_v1.toml")
+    ap.add_argument("out_dir", help="the folder given to train.py --sweep --out")
+    a = ap.parse_args(argv)
+    try:
+        print(table(a.sweep_file, a.out_dir))
+    except ValueError as exc:
+        print(f"agents.sweep: error: {exc}", file=sys.stderr)
+        return 2
+    return 0
+
+
 def run_sweep(sweep_file: str | Path, *, config_path: str | Path | None, overrides: list[str], out_dir: str | Path,
               ray_address: str | None = None, cpus_per_trial: float = 1.0) -> list[dict[str, Any]]:
     """Run every grid point as a Ray Tune trial; returns each trial's summary."""
@@ -75,7 +132,7 @@ def run_sweep(sweep_file: str | Path, *, config_path: str | Path | None, overrid
         cfg, train_fn = load_any_config(config_path, base + [f"{k}={_toml_value(v)}" for k, v in p.items()])
         if seed < 0:
             seed = int(cfg["train"]["seeds"][0])
-        name = "_".join(f"{k.split('.')[-1]}-{v}" for k, v in sorted(point["point"].items())) or "base"
+        name = trial_name(point["point"])
         run_dir = out_dir / name / f"seed_{seed}" if train_fn is train_one_v1 else out_dir / name
         summary = train_fn(cfg, run_dir, seed, progress_bar=False)
         best = summary["best_mean_reward"]          # None (strict JSON) until an evaluation ran: worst for Tune
@@ -97,3 +154,7 @@ def run_sweep(sweep_file: str | Path, *, config_path: str | Path | None, overrid
         return rows
     finally:
         ray.shutdown()
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -388,3 +388,26 @@ def test_a_policy_trained_on_other_model_options_is_refused(tiny_run):
     pol.trained_on = {**pol.trained_on, "model_options": model_options_record({"aero": "unsteady"})}
     with pytest.raises(ConfigError, match=r"options \{'aero': \"'unsteady'\"\}.*none \(v0\)"):
         pol.bind(PolicyContext.from_env(env))
+
+
+def test_sweep_table_ranks_trials_by_their_best_validation_score(tmp_path):
+    """agents.sweep.table reads each trial's eval/evaluations.npz (decisions of 36 env steps) by the folder name
+    train.py --sweep gives it: two hand-made trials, one missing; the values are the means written here."""
+    import numpy as np
+
+    from agents.sweep import main, table, trial_name
+
+    sweep = tmp_path / "sweep.toml"
+    sweep.write_text('[grid]\n"ppo.learning_rate" = [1e-4, 3e-4, 1e-3]\n')
+    curves = {1e-4: [[-1.0, -1.0], [-0.9, -0.9]], 3e-4: [[-1.0, -1.0], [-0.8, -0.6]]}
+    for lr, results in curves.items():
+        run = tmp_path / "out" / trial_name({"ppo.learning_rate": lr}) / "seed_0"
+        (run / "eval").mkdir(parents=True)
+        np.savez(run / "eval" / "evaluations.npz", timesteps=np.array([0, 3072]), results=np.array(results))
+        (run / "summary.json").write_text(json.dumps({"steps_per_decision": 36}))
+    lines = table(sweep, tmp_path / "out").splitlines()
+    assert lines[0] == "| learning_rate | seed | 0.00 M | 0.11 M | best | best − base |"
+    assert lines[2] == "| 0.0003 | 0 | -1.0000 | -0.7000 | -0.7000 | +0.3000 |"      # 3072 x 36 = 110,592 env steps
+    assert lines[3] == "| 0.0001 | 0 | -1.0000 | -0.9000 | -0.9000 | +0.1000 |"
+    assert lines[-1] == "Not finished: learning_rate-0.001"
+    assert main([str(sweep), str(tmp_path / "nothing")]) == 2
