@@ -77,7 +77,7 @@ def table(sweep_file: str | Path, out_dir: str | Path) -> str:
     rows, missing = [], []
     for p in points:
         runs = sorted(Path(out_dir).glob(f"{trial_name(p)}/seed_*"))
-        if not runs or not (runs[0] / "eval" / "evaluations.npz").is_file():
+        if not runs or not (runs[0] / "summary.json").is_file() or not (runs[0] / "eval" / "evaluations.npz").is_file():
             missing.append(trial_name(p))
             continue
         steps, mean, base = load_curve(runs[0])

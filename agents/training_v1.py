@@ -255,9 +255,13 @@ def train_one_v1(cfg: dict[str, Any], run_dir: str | Path, seed: int, *, resume:
     run_dir.mkdir(parents=True, exist_ok=True)
     venv, inner = training_env(cfg, base, scorer.ctx, seed)
     meta = env_metadata_v1(inner, cfg, base_name, base)
+    earlier_walls: list[float] = []
     if resume:
         t0._remove_partial_writes(run_dir)
         _refuse_other_record(run_dir, meta)
+        if (run_dir / "summary.json").is_file():      # a finished run extended: its wall time is spent already
+            prev = json.loads((run_dir / "summary.json").read_text())
+            earlier_walls = [float(w) for w in prev.get("wall_time_runs_s", [prev.get("wall_time_s", 0.0)])]
     algo = str(t_cfg.get("algo", "ppo"))
     cls = algo_class(algo)
     ckpt = t0._load_newest_intact(run_dir, venv, meta, cls) if resume else None
@@ -306,7 +310,11 @@ def train_one_v1(cfg: dict[str, Any], run_dir: str | Path, seed: int, *, resume:
     base_score = float(np.mean(scorer.scores(base)))
     summary = {"seed": seed, "total_timesteps": int(model.num_timesteps), "unit": "decisions (one a revolution)",
                "env_steps": int(model.num_timesteps) * spr, "steps_per_decision": spr,
-               "resumed_from": done if ckpt else None, "wall_time_s": wall, "config": copy.deepcopy(cfg), "env": meta,
+               "resumed_from": done if ckpt else None,
+               # the wall time spent on this seed: this call's, plus every earlier call's that finished this run (an
+               # extension resumes from the last checkpoint, so the segment after it is paid twice)
+               "wall_time_s": float(sum(earlier_walls) + wall), "wall_time_runs_s": [*earlier_walls, wall],
+               "config": copy.deepcopy(cfg), "env": meta,
                "base_law_validation_score": base_score,
                "best_mean_reward": None if best is None else t0._finite_or_none(best[1]),
                "best_timesteps": None if best is None else best[0],

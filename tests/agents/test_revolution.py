@@ -146,6 +146,10 @@ def test_tiny_run_starts_at_the_base_law_resumes_and_reproduces(tmp_path):
     assert res.returncode == 0, res.stderr[-2000:]
     s2 = json.loads((d / "summary.json").read_text())
     assert s2["env_steps"] == 5184 and s2["resumed_from"] == 48          # the last checkpoint (none after the final update)
+    # the wall time is what the seed cost: the first call's plus the extension's
+    assert s2["wall_time_runs_s"][0] == s["wall_time_s"] and len(s2["wall_time_runs_s"]) == 2
+    assert s2["wall_time_s"] == pytest.approx(sum(s2["wall_time_runs_s"]), rel=1e-12)
+    assert s2["wall_time_s"] > s["wall_time_s"]
     with np.load(d / "eval" / "evaluations.npz") as h:
         np.testing.assert_array_equal(h["timesteps"], [0, 48, 96, 144])
 
