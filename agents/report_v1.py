@@ -218,8 +218,9 @@ def _task_section(task: str, t: dict[str, Any], goal: dict[str, Any], base: dict
                   f"![curves]({img_rel}/results_v1_curves_{task}.png)", ""]
     lines += ["Training budget per set-up (each seed's validation-best checkpoint is what flies above):", "",
               "| set-up | seeds | env steps per seed (simulated, with the twins) | wall time per seed, s (median, "
-              "range) | best checkpoint at, env steps (median) | validation: last − best earlier evaluation "
-              "(normalised) |", "|---|---|---|---|---|---|"]
+              "range; an extended run's calls summed) | best checkpoint at, env steps (median) | validation: last − "
+              "best earlier evaluation (normalised) | validation: gain per interval over the last three "
+              "(normalised) | learning rate, log_std_init |", "|---|---|---|---|---|---|---|---|"]
     vh, vr = base["validation_mean"]["hinged"], base["validation_mean"][ref]
     for algo, g in t["learned"].items():
         walls = [r["wall_time_s"] for r in g["runs"]]
@@ -227,13 +228,24 @@ def _task_section(task: str, t: dict[str, Any], goal: dict[str, Any], base: dict
         sim = {r["simulated_env_steps"] for r in g["runs"]}
         tail = [(c["curve"]["validation_mean"][-1] - max(c["curve"]["validation_mean"][:-1])) / (vr - vh)
                 for c in g["runs"]]
+        # the curve's slope at the end: a flattened curve gains about nothing per evaluation interval
+        slope = [(c["curve"]["validation_mean"][-1] - c["curve"]["validation_mean"][-4]) / 3 / (vr - vh)
+                 for c in g["runs"] if len(c["curve"]["validation_mean"]) >= 4]
         lines.append(f"| {LABEL.get(algo, algo)} | {len(g['runs'])} | {', '.join(f'{s:,}' for s in sorted(steps))} "
                      f"({', '.join(f'{s:,}' for s in sorted(sim))}) | {np.median(walls):.0f} ({min(walls):.0f}–"
                      f"{max(walls):.0f}) | {np.median([r['best']['env_steps'] for r in g['runs']]):,.0f} | "
-                     f"{np.mean(tail):+.3f} (mean over seeds) |")
+                     f"{np.mean(tail):+.3f} (mean over seeds) | "
+                     f"{f'{np.mean(slope):+.3f} (mean over seeds)' if slope else '—'} | "
+                     f"{'; '.join(sorted({_hyper(r['config'], algo) for r in g['runs']}))} |")
     if t.get("behaviour"):
         lines += [""] + _behaviour_lines(task, t["behaviour"], img_rel)
     return lines + [""]
+
+
+def _hyper(config: dict[str, Any], algo: str) -> str:
+    """A run's learning rate and exploration scale, the two numbers the sweeps chose (docs/agents_v1.md)."""
+    lr, ls = config.get(algo, {}).get("learning_rate"), config.get("policy_kwargs", {}).get("log_std_init")
+    return ", ".join(f"{v:g}" if isinstance(v, (int, float)) else "default" for v in (lr, ls))
 
 
 def render(doc: dict[str, Any], md: Path | None = None, n_boot: int = 2000) -> str:

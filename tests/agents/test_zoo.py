@@ -6,6 +6,7 @@ fresh PPO starts at the base law. rl_zoo3 itself is not needed here (nor a depen
 from __future__ import annotations
 
 import importlib.util
+import json
 import tomllib
 from pathlib import Path
 
@@ -47,10 +48,18 @@ def test_zoo_callback_zeroes_the_action_head_and_the_file_names_every_task():
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     assert set(mod.hyperparams) == {"RotorSLES-v1", "RotorSLESTurbulence-v1", "RotorSLESManoeuvre-v1"}
-    # the zoo file's values are train.py's default configuration's (agents/configs/ppo_v1.toml)
+    # level flight's values are train.py's default configuration's (agents/configs/ppo_v1.toml) ...
     cfg = tomllib.loads((ROOT / "agents" / "configs" / "ppo_v1.toml").read_text())
-    for hp in mod.hyperparams.values():
-        assert {k: hp[k] for k in cfg["ppo"]} == cfg["ppo"]
-        assert hp["n_envs"] == 2 * cfg["train"]["n_envs"]                      # agents and their twins
-        assert hp["n_timesteps"] * 36 == 663552
-        assert eval(hp["policy_kwargs"], {}) == cfg["policy_kwargs"]            # noqa: S307 (the file's literal)
+    level = mod.hyperparams["RotorSLES-v1"]
+    assert {k: level[k] for k in cfg["ppo"]} == cfg["ppo"]
+    assert eval(level["policy_kwargs"], {}) == cfg["policy_kwargs"]          # noqa: S307 (the file's literal)
+    # ... and every task's values and budget are those its committed PPO runs were trained with (learned_medium.json)
+    learned = json.loads((ROOT / "agents" / "policies" / "mi8_v1" / "v1" / "learned_medium.json").read_text())
+    for task, t in learned["tasks"].items():
+        hp = mod.hyperparams[t["env_id"]]
+        for run in t["learned"]["ppo"]["runs"]:
+            rc = run["config"]
+            assert {k: hp[k] for k in rc["ppo"]} == rc["ppo"], (task, run["seed"])
+            assert eval(hp["policy_kwargs"], {}) == rc["policy_kwargs"], task   # noqa: S307
+            assert hp["n_envs"] == 2 * rc["train"]["n_envs"]                  # agents and their twins
+            assert hp["n_timesteps"] * 36 == run["env_steps"], task
