@@ -18,8 +18,6 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from .training import check_config, read_config, train_one
 from .training_v1 import check_config_v1, is_v1_config, train_one_v1
 
@@ -81,7 +79,7 @@ def table(sweep_file: str | Path, out_dir: str | Path) -> str:
             missing.append(trial_name(p))
             continue
         steps, mean, base = load_curve(runs[0])
-        rows.append((float(np.max(mean)), p, steps, mean, base, runs[0].name))
+        rows.append((float(mean.max()), p, steps, mean, base, runs[0].name))
     if not rows:
         raise ValueError(f"{out_dir}: none of the {len(points)} trials of {Path(sweep_file).name} has a finished run")
     rows.sort(key=lambda r: -r[0])
